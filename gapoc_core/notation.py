@@ -21,6 +21,7 @@ Spaces are ignored anywhere.  ``|`` separates alternatives below::
     sep        := '-' (general) | '∥' (parallel) | '⊥' (perpendicular)
     clauses    := clause (',' clause)*
     clause     := AXIS (rel AXIS)+              4∥1, 3⊥1, 1∥4∥5
+                | AXIS rel NAME | AXIS '@' NAME  1∥d, 2⊥d, 3@o: this branch only
                 | 'coaxial' '(' AXIS (',' AXIS)+ ')'
                 | 'concurrent' '(' AXIS (',' AXIS)+ ')'
     rel        := '∥' | '⊥'
@@ -39,7 +40,8 @@ Meaning
 * **Axes** are numbered inside a branch from the base, one per elementary
   axis: R, P, H, C and Pa give 1 (a Pa its pivot direction), U gives 2 (the
   base side first), S gives 3.  In ``U-P-U`` the axes are 1, 2 (U), 3 (P),
-  4, 5 (U).  S axes cannot be referenced: an S has only a centre.
+  4, 5 (U).  S axes cannot be referenced: an S has only a centre, which
+  an ``@`` condition can place at a common point (``3-{-P-S-}[2,3,4@o]``).
 * A **separator** relates the last axis of the joint on its left with the
   first axis of the joint on its right; ``-`` states nothing.  Chains of
   ``∥`` are transitive: ``R∥R∥R`` is one parallel group.
@@ -60,6 +62,12 @@ Meaning
   through one common point o; ``all`` stands for every axis of every branch
   (``all@o``: every axis that has a position).  Several conditions with the
   same name refer to the same direction or point.
+* **Conditions of one branch** are clauses that name a common direction or
+  point: in ``{-R∥R∥R-P-; 1∥d}+{-P-R∥R∥R-; 2∥d}`` axis 1 of the first branch
+  and axis 2 of the second are parallel to one direction d (branches of
+  different structures number their axes differently).  A clause of a
+  ``3-{...}`` term holds in each of its copies; what holds in every branch
+  is printed in the bracket.
 
 What is not stated is general: :func:`build_mechanism` checks exactly that
 no unstated relation holds between the axes, centres and directions of the
@@ -192,13 +200,16 @@ class Assembly:
 
     ``kind`` is ``"parallel"`` or ``"perpendicular"`` (to the common
     direction ``target``) or ``"through"`` (the common point ``target``);
-    ``axes`` are axis numbers of every branch; ``every`` means all axes.
+    ``axes`` are axis numbers of every branch; ``every`` means all axes;
+    ``branches`` (0-based) limits the condition to those branches (empty:
+    every branch).
     """
 
     kind: str
     target: str
     axes: tuple = ()
     every: bool = False
+    branches: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -417,6 +428,8 @@ def _branch_label(structure, b):
 
 def _assembly_axes(structure, condition, b, where):
     """The axis numbers of branch ``b`` an assembly condition applies to."""
+    if condition.branches and b not in condition.branches:
+        return []
     pattern = structure.branches[b]
     table = _axis_table(pattern.joints)
     if condition.every:
@@ -428,10 +441,11 @@ def _assembly_axes(structure, condition, b, where):
             raise _Conflict(f"{where}axis {a!r} is out of range for {_branch_label(structure, b)}, "
                             f"which has axes 1 to {len(table)}")
         kind = table[a - 1][1]
-        if kind == "S":
+        if kind == "S" and condition.kind != "through":
             raise _Conflict(f"{where}axis {a} of {_branch_label(structure, b)} belongs to an S "
-                            f"joint, whose axes cannot be referenced")
-        if condition.kind == "through" and kind not in _LOCATED:
+                            f"joint, whose axes cannot be referenced (an S centre can pass "
+                            f"through a point: {a}@o)")
+        if condition.kind == "through" and kind not in _LOCATED and kind != "S":
             raise _Conflict(f"{where}axis {a} of {_branch_label(structure, b)} is a {kind} axis: "
                             f"a direction without a position, so it cannot pass through a "
                             f"point (only R, H, C and U axes can)")
@@ -466,6 +480,7 @@ class _Plan:
     resolved: _Resolved
     name: object                       # key -> text
     virtual: frozenset                 # named-direction roots (no axis in the group)
+    s_points: tuple = ()               # (line keys, S joints (b, j)) at one named point
 
 
 def _plan(structure: Structure) -> _Plan:
@@ -494,7 +509,7 @@ def _plan(structure: Structure) -> _Plan:
         coaxial += parts[4]
         concurrent += parts[5]
         u_pairs += parts[6]
-    kinds = {}
+    kinds, s_points = {}, {}
     for condition in structure.assembly:
         if not isinstance(condition, Assembly) or condition.kind not in _ASSEMBLY_KINDS:
             raise _Conflict(f"unknown assembly condition {condition!r}")
@@ -502,21 +517,32 @@ def _plan(structure: Structure) -> _Plan:
         if kinds.setdefault(condition.target, role) != role:
             raise _Conflict(f"the name {condition.target!r} is used both as a direction "
                             f"(∥, ⊥) and as a point (@)")
-        members = [("a", b, a) for b in range(len(structure.branches))
-                   for a in _assembly_axes(structure, condition, b, "")]
+        members, s_joints = [], set()
+        for b, pattern in enumerate(structure.branches):
+            table = _axis_table(pattern.joints)
+            for a in _assembly_axes(structure, condition, b, ""):
+                if table[a - 1][1] == "S":
+                    s_joints.add((b, table[a - 1][0]))
+                else:
+                    members.append(("a", b, a))
+        if s_joints:
+            lines, joints = s_points.get(condition.target, (set(), set()))
+            s_points[condition.target] = (lines | set(members), joints | s_joints)
         if role == "direction":
             target = ("d", condition.target, 0)
             if target not in keys:
                 keys.append(target)
             pairs = [(k, target) for k in members]
             (parallel if condition.kind == "parallel" else perpendicular).extend(pairs)
-        else:
+        elif members:
             concurrent.append(members)
     name = _key_name(structure)
     resolved = _resolve(keys, located, parallel, perpendicular, coaxial, concurrent, u_pairs,
                         name, branch_of=lambda key: key[1])
     virtual = frozenset(r for r in resolved.groups if r[0] == "d")
-    return _Plan(structure, resolved, name, virtual)
+    located_s = tuple((frozenset(lines), tuple(sorted(joints)))
+                      for _, (lines, joints) in sorted(s_points.items()))
+    return _Plan(structure, resolved, name, virtual, located_s)
 
 
 # --------------------------------------------------------------------------
@@ -609,9 +635,13 @@ class _Reader:
 
 
 def _structure(reader):
-    branches, raw_conditions = [], []
+    branches, raw_conditions, own = [], [], []
     while True:
-        branches += _term(reader)
+        first = len(branches)
+        patterns, clauses = _term(reader)
+        branches += patterns
+        for condition, token in clauses:
+            own.append((replace(condition, branches=tuple(range(first, len(branches)))), token))
         if len(branches) > MAX_BRANCHES:
             raise reader.error(f"too many branches: at most {MAX_BRANCHES} are allowed")
         if reader.at("punct", "+"):
@@ -623,7 +653,7 @@ def _structure(reader):
     if not reader.at("end"):
         expected = "the end of the text" if raw_conditions else "'+', '[' or the end of the text"
         raise reader.error(f"expected {expected}")
-    return _checked_structure(reader, tuple(branches), raw_conditions)
+    return _checked_structure(reader, tuple(branches), own + raw_conditions)
 
 
 def _term(reader):
@@ -640,10 +670,12 @@ def _term(reader):
             raise reader.error(f"expected '-' after the branch count {count} "
                                f"(as in 3-{{-R-P-S-}} or 3-RPS)")
         reader.take()
-    return [_branch(reader)] * count
+    pattern, conditions = _branch(reader)
+    return [pattern] * count, conditions
 
 
 def _branch(reader):
+    """``(pattern, [(Assembly, token)])``: the branch and its own assembly clauses."""
     braced = reader.at("punct", "{")
     if braced:
         reader.take()
@@ -656,9 +688,10 @@ def _branch(reader):
         raise reader.error("a branch starts with a joint letter; the leading '-' of Yang's "
                            "notation needs braces, as in {-R-P-S-}")
     joints, raws = _chain(reader, braced)
+    conditions = []
     if reader.at("punct", ";"):
         reader.take()
-        _clauses(reader, joints, raws)
+        _clauses(reader, joints, raws, conditions)
         if braced and _closing_dash(reader):
             reader.take()
     if braced:
@@ -666,7 +699,7 @@ def _branch(reader):
             raise reader.error("expected '}' to close the branch (relation clauses go "
                                "after ';', as in {-U-P-U-; 1∥5, 2∥4})")
         reader.take()
-    return _checked_pattern(reader, joints, raws)
+    return _checked_pattern(reader, joints, raws), conditions
 
 
 def _chain(reader, braced):
@@ -730,7 +763,8 @@ def _expected_joint(token, after):
     return f"expected a joint letter ({_JOINT_LIST}) {where}"
 
 
-def _axis(reader, joints):
+def _axis(reader, joints, s_centre=False):
+    """An axis number of the branch; an S axis only with ``s_centre`` (before ``@``)."""
     token = reader.peek()
     if token.kind != "num":
         raise reader.error("expected an axis number")
@@ -741,32 +775,65 @@ def _axis(reader, joints):
         raise reader.error(f"axis {a} is out of range: this branch "
                            f"({_format_joints(joints)}) has axes 1 to {len(table)}", token)
     j, kind = table[a - 1]
-    if kind == "S":
+    if kind == "S" and not s_centre:
         raise reader.error(f"axis {a} belongs to the S joint (joint {j + 1}); S axes cannot "
-                           f"be referenced, an S has only a centre", token)
+                           f"be referenced, an S has only a centre (which can pass through a "
+                           f"common point: {a}@o)", token)
     return a, token
 
 
-def _clauses(reader, joints, raws):
+def _common_name(reader, what):
+    """The name of a common direction or point after ∥, ⊥ or @ (``what`` says which)."""
+    target = reader.peek()
+    if target.kind != "name" or target.value in _RESERVED:
+        raise reader.error(f"expected a name for the common {what} "
+                           f"(such as {'o' if what == 'point' else 'd'})", target)
+    return reader.take().value
+
+
+def _own_condition(reader, joints, a, first, symbol, conditions):
+    """A clause ``a∥d``, ``a⊥d`` or ``a@o``: this branch's axis and a common name."""
+    kind = {"∥": "parallel", "⊥": "perpendicular", "@": "through"}[symbol]
+    table = _axis_table(joints)
+    if kind == "through" and table[a - 1][1] not in _LOCATED and table[a - 1][1] != "S":
+        raise reader.error(f"axis {a} is a {table[a - 1][1]} axis: a direction without a "
+                           f"position, so it cannot pass through a point (only R, H, C and U "
+                           f"axes can)", first)
+    name = _common_name(reader, "point" if kind == "through" else "direction")
+    conditions.append((Assembly(kind, name, (a,)), first))
+
+
+def _clauses(reader, joints, raws, conditions):
     table = _axis_table(joints)
     while True:
         token = reader.peek()
         if token.kind == "num":
-            a, first = _axis(reader, joints)
-            related = False
-            while reader.at("sep") and not _closing_dash(reader):
+            a, first = _axis(reader, joints, s_centre=reader.at("punct", "@", offset=1))
+            related = named = False
+            if reader.at("punct", "@"):
+                reader.take()
+                _own_condition(reader, joints, a, first, "@", conditions)
+                named = True
+            while not named and reader.at("sep") and not _closing_dash(reader):
                 sep = reader.take()
                 if sep.value == "-":
                     raise reader.error("'-' is not a relation between axes; write ∥ "
                                        "(parallel) or ⊥ (perpendicular)", sep)
+                if reader.at("name"):
+                    _own_condition(reader, joints, a, first, sep.value, conditions)
+                    named = True
+                    break
+                if not reader.at("num"):
+                    raise reader.error(f"expected an axis number or the name of a common "
+                                       f"direction (such as d) after {sep.spelling!r}")
                 b, second = _axis(reader, joints)
                 if a == b:
                     raise reader.error(f"axis {a} is related to itself", second)
                 kind = "parallel" if sep.value == "∥" else "perpendicular"
                 raws.append((Relation(kind, (a, b)), first))
                 a, first, related = b, second, True
-            if not related:
-                raise reader.error(f"expected ∥ or ⊥ after axis {a}")
+            if not (related or named):
+                raise reader.error(f"expected ∥, ⊥ or @ after axis {a}")
         elif token.kind == "name" and token.value in ("coaxial", "concurrent"):
             reader.take()
             if not reader.at("punct", "("):
@@ -795,7 +862,8 @@ def _clauses(reader, joints, raws):
             raws.append((Relation(token.value, tuple(axes)), token))
         elif token.kind == "name":
             raise reader.error(f"unknown relation {token.value!r}; relations are a∥b, a⊥b, "
-                               f"coaxial(a,b,...) and concurrent(a,b,...)")
+                               f"coaxial(a,b,...), concurrent(a,b,...) and, with a common "
+                               f"direction or point, a∥d, a⊥d, a@o")
         else:
             raise reader.error("expected a relation clause (a∥b, a⊥b, coaxial(a,b,...), "
                                "concurrent(a,b,...))")
@@ -875,20 +943,46 @@ def _assembly_block(reader, branches):
                            f"at character {opening.pos + 1}")
 
 
-def _merge_conditions(conditions):
-    """One condition per kind and name, sorted: the canonical assembly."""
+def _merge_conditions(conditions, branches: int):
+    """The canonical assembly of ``branches`` branches: per kind and name, sorted.
+
+    Axes that every branch relates to a name form one condition of every
+    branch (printed in the bracket); the rest are conditions of the branches
+    they belong to, those with the same axes grouped.
+
+    >>> own = [Assembly("parallel", "d", (1,), branches=(0,)),
+    ...        Assembly("parallel", "d", (1,), branches=(1, 2))]
+    >>> _merge_conditions(own, 3)
+    (Assembly(kind='parallel', target='d', axes=(1,), every=False, branches=()),)
+    """
     merged = {}
     for c in conditions:
         key = (_ASSEMBLY_KINDS.index(c.kind), c.target)
-        every, axes = merged.get(key, (False, set()))
-        merged[key] = (every or c.every, axes | set(c.axes))
-    return tuple(Assembly(_ASSEMBLY_KINDS[k], target, () if every else tuple(sorted(axes)), every)
-                 for (k, target), (every, axes) in sorted(merged.items()))
+        every, axes = merged.get(key, (False, [set() for _ in range(branches)]))
+        for b in (c.branches or range(branches)):
+            axes[b] |= set(c.axes)
+        merged[key] = (every or c.every, axes)
+    out = []
+    for (k, target), (every, axes) in sorted(merged.items()):
+        kind = _ASSEMBLY_KINDS[k]
+        if every:
+            out.append(Assembly(kind, target, (), True))
+            continue
+        common = set.intersection(*axes) if axes else set()
+        if common:
+            out.append(Assembly(kind, target, tuple(sorted(common))))
+        groups = {}
+        for b, own in enumerate(axes):
+            if own - common:
+                groups.setdefault(tuple(sorted(own - common)), []).append(b)
+        out += [Assembly(kind, target, own, False, tuple(bs))
+                for own, bs in sorted(groups.items(), key=lambda item: item[1])]
+    return tuple(out)
 
 
 def _checked_structure(reader, branches, raws):
     conditions = [c for c, _ in raws]
-    structure = Structure(branches, _merge_conditions(conditions))
+    structure = Structure(branches, _merge_conditions(conditions, len(branches)))
     try:
         _plan(structure)
         return structure
@@ -896,7 +990,7 @@ def _checked_structure(reader, branches, raws):
         pass
     for k in range(1, len(raws) + 1):
         try:
-            _plan(Structure(branches, _merge_conditions(conditions[:k])))
+            _plan(Structure(branches, _merge_conditions(conditions[:k], len(branches))))
         except _Conflict as conflict:
             raise reader.error(f"contradictory assembly conditions: {conflict}",
                                raws[k - 1][1]) from None
@@ -952,7 +1046,8 @@ def _format_joints(joints):
     return "-".join(joints)
 
 
-def _format_branch(pattern: BranchPattern, symbols=None) -> str:
+def _format_branch(pattern: BranchPattern, symbols=None, own=()) -> str:
+    """``{-R∥R-P-; clauses}``; ``own`` are the branch's own assembly clauses (``1∥d``)."""
     symbols = symbols or {}
     joints = tuple(pattern.joints)
     try:
@@ -1008,6 +1103,7 @@ def _format_branch(pattern: BranchPattern, symbols=None) -> str:
     for kind in ("coaxial", "concurrent"):
         for r in sorted((r for r in relations if r.kind == kind), key=lambda r: r.axes):
             clauses.append(f"{kind}({','.join(map(str, r.axes))})")
+    clauses += list(own)
     return "{-" + text + "-" + ("; " + ", ".join(clauses) if clauses else "") + "}"
 
 
@@ -1032,20 +1128,28 @@ def format_structure(structure: Structure, *, ascii: bool = False) -> str:
     if not isinstance(structure, Structure):
         raise TypeError(f"format_structure expects a Structure, got {type(structure).__name__}")
     symbols = _ASCII if ascii else {}
+    merged = _merge_conditions(structure.assembly, len(structure.branches))
+    own = [[] for _ in structure.branches]
+    for c in merged:
+        sym = _SYMBOL[c.kind]
+        for b in c.branches:
+            own[b] += [f"{a}{symbols.get(sym, sym)}{c.target}" for a in c.axes]
     terms = []
-    for pattern in structure.branches:
-        if terms and terms[-1][0] == pattern:
+    for pattern, clauses in zip(structure.branches, own):
+        if terms and terms[-1][0] == (pattern, clauses):
             terms[-1][1] += 1
         else:
-            terms.append([pattern, 1])
-    text = "+".join((f"{count}-" if count > 1 else "") + _format_branch(pattern, symbols)
-                    for pattern, count in terms)
-    if structure.assembly:
-        conditions = []
-        for c in _merge_conditions(structure.assembly):
+            terms.append([(pattern, clauses), 1])
+    text = "+".join((f"{count}-" if count > 1 else "") + _format_branch(pattern, symbols,
+                                                                          clauses)
+                    for (pattern, clauses), count in terms)
+    conditions = []
+    for c in merged:
+        if not c.branches:
             axes = "all" if c.every else ",".join(map(str, c.axes))
             sym = _SYMBOL[c.kind]
             conditions.append(f"{axes}{symbols.get(sym, sym)}{c.target}")
+    if conditions:
         text += "[" + ", ".join(conditions) + "]"
     return text
 
@@ -1212,13 +1316,27 @@ def _draw_directions(plan, order, rng):
 
 
 def _point_entities(plan):
-    """Common points (two or more lines) and S centres: ``[(lines, label, s_key)]``."""
-    entities = [(point, None) for point in plan.resolved.points if len(point) >= 2]
+    """Common points and S centres: ``[(line roots, S joints (b, j))]``.
+
+    A common point has two or more lines, or S centres placed there by an
+    ``@`` condition; every other S centre is a point of its own.
+    """
+    resolved = plan.resolved
+    entities = [[set(point), []] for point in resolved.points if len(point) >= 2]
+    for line_keys, s_joints in plan.s_points:
+        roots = {resolved.line[k] for k in line_keys}
+        entity = next((e for e in entities if roots & e[0]), None)
+        if entity is None:
+            entities.append([roots, list(s_joints)])
+        else:
+            entity[0] |= roots
+            entity[1] += list(s_joints)
+    placed = {s for _, joints in entities for s in joints}
     for b, pattern in enumerate(plan.structure.branches):
         for j, letter in enumerate(pattern.joints):
-            if letter == "S":
-                entities.append((frozenset(), (b, j)))
-    return entities
+            if letter == "S" and (b, j) not in placed:
+                entities.append([set(), [(b, j)]])
+    return [(frozenset(lines), tuple(joints)) for lines, joints in entities]
 
 
 def _draw_positions(plan, directions, rng):
@@ -1308,10 +1426,12 @@ def _accidental(plan, directions, cranks, bases, entities, points):
             note("position", ("meet", l1, l2), f"{name(l1)} and {name(l2)} intersect")
 
     def label(e):
-        point, s_key = entities[e]
-        if s_key is not None:
-            return f"the centre of {_joint_name(plan.structure, *s_key)}"
-        return "the common point of " + ", ".join(name(k) for k in sorted(point))
+        point, s_joints = entities[e]
+        if s_joints and not point:
+            return "the centre of " + ", ".join(_joint_name(plan.structure, *s)
+                                                for s in s_joints)
+        return "the common point of " + ", ".join(
+            [name(k) for k in sorted(point)] + [_joint_name(plan.structure, *s) for s in s_joints])
 
     for e1, e2 in combinations(range(len(entities)), 2):
         if points[e1] == points[e2]:
@@ -1347,8 +1467,8 @@ def _mechanism(plan, directions, cranks, bases, entities, points, pitches, name)
     def direction(key):
         return exact(directions[resolved.direction[key]])
 
-    s_centres = {s_key: exact(points[e]) for e, (_, s_key) in enumerate(entities)
-                 if s_key is not None}
+    s_centres = {s: exact(points[e]) for e, (_, s_joints) in enumerate(entities)
+                 for s in s_joints}
     branches = []
     for b, pattern in enumerate(structure.branches):
         joints, axis = [], 1

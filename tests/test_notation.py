@@ -502,7 +502,7 @@ def test_looks_like_notation():
     ("R-R; concurrent(1,1)", 19, "listed twice"),
     ("R-R; concurrent(1)", 6, "two or more axes"),
     ("R-R; 1-2", 7, "'-' is not a relation between axes"),
-    ("R-R; 1", 7, "expected ∥ or ⊥ after axis 1"),
+    ("R-R; 1", 7, "expected ∥, ⊥ or @ after axis 1"),
     ("R-R; foo(1,2)", 6, "unknown relation 'foo'"),
     ("R-R; 1∥2 2∥1", 10, "expected ',' between relation clauses"),
     ("0-RPS", 1, "count must be 1 or more"),
@@ -579,3 +579,76 @@ def test_catalogue_notations_build_to_the_published_numbers(name, text, dof, mot
     """The catalogue's hand-placed files and a generic instance of its notation agree."""
     report = analyze(build_mechanism(text, seed=2))
     assert (report["dof"], report["platform"]["type"], report["xi"]) == (dof, motion, xi), name
+
+
+# --------------------------------------------------------------------------
+# conditions of one branch (mixed mechanisms)
+
+MIXED_SCHOENFLIES = "2-{-R∥R∥R-P-; 1∥d}+{-P-R∥R∥R-; 2∥d}"
+
+
+@pytest.mark.parametrize("text, canonical", [
+    (MIXED_SCHOENFLIES, MIXED_SCHOENFLIES),
+    ("{-R∥R∥R-P-; 1∥d}+{-R∥R∥R-P-; 1∥d}", "2-{-R∥R∥R-P-}[1∥d]"),
+    ("{-R-P-S-; 1⊥d}+{-R-P-S-}[1⊥d]", "2-{-R-P-S-}[1⊥d]"),
+    ("{-R-R-; 1∥2∥d}+{-R-R-}", "{-R∥R-; 2∥d}+{-R-R-}"),
+    ("{-R-R-R-; concurrent(1,2,3), 1@o}+{-R-R-R-; concurrent(1,2,3)}[2@o]",
+     "{-R-R-R-; concurrent(1,2,3), 1@o}+{-R-R-R-; concurrent(1,2,3)}[2@o]"),
+    ("2-{-R_|_P-S-; 1_|_d}+{-P_|_R-S-; 2_|_d}", "2-{-R⊥P-S-; 1⊥d}+{-P⊥R-S-; 2⊥d}"),
+])
+def test_branch_conditions_print_canonically(text, canonical):
+    structure = parse_structure(text)
+    assert format_structure(structure) == canonical
+    assert parse_structure(canonical) == structure
+
+
+def test_branch_conditions_are_values_of_their_branches():
+    structure = parse_structure(MIXED_SCHOENFLIES)
+    assert structure.assembly == (Assembly("parallel", "d", (1,), branches=(0, 1)),
+                                  Assembly("parallel", "d", (2,), branches=(2,)))
+
+
+def test_branch_conditions_are_honoured_by_the_instance():
+    mechanism = build_mechanism(MIXED_SCHOENFLIES + "+{-R∥R∥R-P-}", seed=4)
+    first = [b.joints[0].axis for b in mechanism.branches[:2]]
+    second = mechanism.branches[2].joints[1].axis
+    free = mechanism.branches[3].joints[0].axis
+    assert cross(first[0], first[1]) == (0, 0, 0) and cross(first[0], second) == (0, 0, 0)
+    assert cross(first[0], free) != (0, 0, 0)
+    assert analyze(mechanism)["platform"]["type"] == "3T0R"   # the free leg's R axes differ
+    assert analyze(build_mechanism(MIXED_SCHOENFLIES, seed=4))["platform"]["type"] == "3T1R"
+
+
+@pytest.mark.parametrize("text, position, words", [
+    ("{-P-P-; 1@o}+{-R-R-}", 9, "cannot pass through a point"),
+    ("{-R-R-; 1∥}+{-R-R-}", 11, "expected an axis number or the name of a common direction"),
+    ("{-R-R-; 1∥all}+{-R-R-}", 11, "expected a name for the common direction"),
+    ("{-R-R-; 1@d}+{-R-R-}[1∥d]", 22, "used both as a direction"),
+    ("{-R-R-; 1∥d, 1⊥d}+{-R-R-}", 14, "both parallel and perpendicular"),
+    ("{-R-S-; 2∥d}+{-R-R-}", 9, "S axes cannot be referenced"),
+    ("{-R-R-; 1@}+{-R-R-}", 11, "expected a name for the common point"),
+])
+def test_bad_branch_conditions_are_refused(text, position, words):
+    with pytest.raises(NotationError) as caught:
+        parse_structure(text)
+    message = str(caught.value)
+    assert f"character {position} " in message and words in message, message
+
+
+@pytest.mark.parametrize("text", ["3-{-P-S-}[2,3,4@o]", "3-{-R-S-}[2@o]",
+                                  "{-R-S-; 2@o}+{-P-S-; 3@o}+{-P-S-}"])
+def test_s_centres_through_a_common_point(text):
+    structure = parse_structure(text)
+    assert parse_structure(format_structure(structure)) == structure
+    mechanism = build_mechanism(structure, seed=2)
+    placed = [b.joints[-1].point for b in mechanism.branches]
+    at_o = placed if text.startswith("3-") else placed[:2]
+    assert len(set(at_o)) == 1
+    assert len(set(placed)) == (1 if text.startswith("3-") else 2)
+
+
+def test_s_axes_take_only_a_point():
+    with pytest.raises(NotationError, match=r"S joint, whose axes cannot be referenced.*2@o"):
+        parse_structure("3-{-P-S-}[2∥d]")
+    with pytest.raises(NotationError, match=r"S axes cannot be referenced"):
+        parse_structure("{-P-S-; 2∥d}+{-P-S-}")
