@@ -24,16 +24,17 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from itertools import product
+from itertools import combinations, product
 
-from gapoc.mechanism import Mechanism
+from gapoc.exact import cross, is_zero
+from gapoc.mechanism import Mechanism, branch_pairs
 
 from .instances import build_branch, random_direction
 from .patterns import axis_numbers, structure_text
 
 __all__ = ["Assembly", "assembly_options", "is_weaker", "assembly_text", "assembly_words",
            "build_parallel_mechanism", "build_mixed_mechanism", "structure_notation",
-           "mixed_notation", "DIRECTION_CONDITIONS"]
+           "DIRECTION_CONDITIONS", "rotation_classes"]
 
 DIRECTION_CONDITIONS = ("general", "normal", "parallel")
 _CENTRE_CONDITIONS = ("general", "common")
@@ -134,34 +135,112 @@ def build_parallel_mechanism(pattern, branches: int, assembly: Assembly, seed: i
     ``expected`` are the branch's generic POC numbers (dim, rotations,
     translations, translation_span); a leg that falls short of them (an
     accidentally special instance, e.g. three coplanar P) is drawn again.
-    Returns None when the conditions cannot be met together.
+    So is the whole mechanism when its legs are related in a way the
+    assembly does not state (:func:`unstated_across_legs`), unless every
+    draw shows it (the stated conditions force it).  Returns None when the
+    conditions cannot be met together.
     """
-    from .branches import branch_numbers
-
     rng = random.Random(seed)
     common_direction = {c: random_direction(rng) for c, cond in assembly.directions
                         if cond != "general"}
     common_point = {g: tuple(rng.randint(-6, 6) for _ in range(3))
                     for g, cond in assembly.centres if cond == "common"}
+    directions = {c: common_direction[c] for c, cond in assembly.directions
+                  if cond == "parallel"}
+    normal_to = {c: common_direction[c] for c, cond in assembly.directions if cond == "normal"}
+    stated = {c: cond for c, cond in assembly.directions}
+    common = {g for g, cond in assembly.centres if cond == "common"}
+
+    def fixed_normals(c):
+        """How many common directions a class is held ⊥ to in every leg (its own d, or
+        the d of a class it is ⊥ to that is ∥ d)."""
+        held = sum(1 for a, b in pattern.perpendicular if c in (a, b)
+                   and stated.get(b if a == c else a) == "parallel")
+        return held + (stated.get(c) == "normal")
+
+    def stated_parallel(c):
+        if stated.get(c) == "parallel" or fixed_normals(c) >= 2:
+            return ("class", c)
+        return None
+
+    def ranks(c):
+        if stated.get(c) == "parallel":
+            return 1
+        return min(branches, max(1, 3 - fixed_normals(c)))
+
+    built = None
+    for _ in range(_ASSEMBLY_ATTEMPTS):
+        built = _draw_legs([pattern] * branches, rng, expected and [expected] * branches,
+                           lambda b: (directions, normal_to, common_point))
+        if built is None:
+            return None
+        if not unstated_across_legs([pattern] * branches, built, stated_parallel,
+                                    lambda g: ("group", g) if g in common else None, ranks):
+            break
+    if _legs_coincide(built):
+        return None
+    return Mechanism(name, tuple(built))
+
+
+#: whole-mechanism draws before a relation between legs is taken as forced
+_ASSEMBLY_ATTEMPTS = 8
+
+
+def _draw_legs(patterns, rng, expected, conditions):
+    """One leg per pattern; ``conditions(b)`` gives (directions, normal_to, centres)."""
+    from .branches import branch_numbers
+
     built = []
-    for b in range(1, branches + 1):
-        directions = {c: common_direction[c] for c, cond in assembly.directions
-                      if cond == "parallel"}
-        normal_to = {c: common_direction[c] for c, cond in assembly.directions
-                     if cond == "normal"}
+    for b, pattern in enumerate(patterns, start=1):
+        directions, normal_to, centres = conditions(b)
         for _ in range(_LEG_ATTEMPTS):
             branch = build_branch(pattern, rng, branch_number=b, directions=directions,
-                                  normal_to=normal_to, centres=common_point, name=f"leg {b}")
+                                  normal_to=normal_to, centres=centres, name=f"leg {b}")
             if branch is None:
                 return None
-            if expected is None or branch_numbers(branch) == tuple(expected):
+            if expected is None or branch_numbers(branch) == tuple(expected[b - 1]):
                 break
         else:
             return None
         built.append(branch)
-    if _legs_coincide(built):
-        return None
-    return Mechanism(name, tuple(built))
+    return built
+
+
+def unstated_across_legs(patterns, legs, stated_parallel, stated_centre, ranks=None) -> bool:
+    """Whether the legs are related in a way the assembly does not state.
+
+    Two direction classes of different legs must not be parallel unless
+    ``stated_parallel`` gives both the same tag; two concurrent groups of
+    different legs must not share their centre unless ``stated_centre``
+    gives both the same tag; with ``ranks``, the directions of one class
+    across the legs (symmetric legs) must span ``ranks(class)`` dimensions
+    (three general directions in one plane would be a ``normal`` assembly).
+    """
+    from gapoc.exact import rank as exact_rank
+
+    slots, centres = [], []
+    for b, (pattern, branch) in enumerate(zip(patterns, legs)):
+        pairs = branch_pairs(branch)
+        for c in sorted(set(pattern.classes)):
+            slots.append((b, c, pairs[pattern.classes.index(c)].direction))
+        for g, group in enumerate(pattern.concurrent):
+            centres.append((b, g, pairs[group[0]].point))
+    for (b1, c1, d1), (b2, c2, d2) in combinations(slots, 2):
+        if b1 != b2 and is_zero(cross(d1, d2)):
+            tag = stated_parallel(c1) if c1 == c2 or patterns[b1] != patterns[b2] else None
+            if tag is None or tag != stated_parallel(c2):
+                return True
+    for (b1, g1, p1), (b2, g2, p2) in combinations(centres, 2):
+        if b1 != b2 and p1 == p2:
+            tag = stated_centre(g1)
+            if tag is None or tag != stated_centre(g2):
+                return True
+    if ranks is not None:
+        for c in sorted(set(patterns[0].classes)):
+            directions = [d for _, k, d in slots if k == c]
+            if exact_rank(directions) < ranks(c):
+                return True
+    return False
 
 
 def _line_key(pair):
@@ -182,35 +261,57 @@ def _legs_coincide(branches) -> bool:
     return len(set(keys)) < len(keys)
 
 
-def mixed_notation(patterns) -> str:
-    """``2-{-A-}+{-B-}`` for legs given in order (equal neighbours grouped)."""
-    groups = []
-    for pattern in patterns:
-        if groups and groups[-1][0] == pattern:
-            groups[-1][1] += 1
-        else:
-            groups.append([pattern, 1])
-    parts = []
-    for pattern, count in groups:
-        text = f"{{-{structure_text(pattern)}-}}"
-        parts.append(f"{count}-{text}" if count > 1 else text)
-    return "+".join(parts)
+def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mechanism",
+                          assembly=None):
+    """A generic instance with one leg per pattern.
 
-
-def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mechanism"):
-    """A generic instance with one leg per pattern, general assembly (no shared relation)."""
-    from .branches import branch_numbers
-
+    ``assembly`` is a :class:`gapoc.synth.mixed.MixedAssembly` (None:
+    general, no relation between the legs): every rotation class of every
+    leg ∥ or ⊥ one common direction d, every concurrent group through one
+    common point o.  Legs related in a way the assembly does not state are
+    drawn again, as in :func:`build_parallel_mechanism`.  Returns None when
+    the conditions cannot be met.
+    """
     rng = random.Random(seed)
-    built = []
-    for b, pattern in enumerate(patterns, start=1):
-        for _ in range(_LEG_ATTEMPTS):
-            branch = build_branch(pattern, rng, branch_number=b, name=f"leg {b}")
-            if branch is None:
-                return None
-            if expected is None or branch_numbers(branch) == tuple(expected[b - 1]):
-                break
-        else:
+    direction = getattr(assembly, "direction", "general")
+    centre = getattr(assembly, "centre", "general")
+    common_direction = random_direction(rng) if direction != "general" else None
+    common_point = tuple(rng.randint(-6, 6) for _ in range(3)) if centre == "common" else None
+    rotation = [set(rotation_classes(p)) for p in patterns]
+
+    def conditions(b):
+        classes = rotation[b - 1]
+        fixed = {c: common_direction for c in classes} if direction == "parallel" else {}
+        normal_to = {c: common_direction for c in classes} if direction == "normal" else {}
+        centres = {g: common_point for g in range(len(patterns[b - 1].concurrent))} \
+            if centre == "common" else {}
+        return fixed, normal_to, centres
+
+    built = None
+    for _ in range(_ASSEMBLY_ATTEMPTS):
+        built = _draw_legs(patterns, rng, expected, conditions)
+        if built is None:
             return None
-        built.append(branch)
+        tags = [{c: "d" for c in classes} if direction == "parallel" else {}
+                for classes in rotation]
+        if not _unstated_mixed(patterns, built, tags, centre == "common"):
+            break
+    if _legs_coincide(built):
+        return None
     return Mechanism(name, tuple(built))
+
+
+def _unstated_mixed(patterns, built, tags, common_centre):
+    """:func:`unstated_across_legs` for legs of different patterns (tags per leg)."""
+    slots, centres = [], []
+    for b, (pattern, branch) in enumerate(zip(patterns, built)):
+        pairs = branch_pairs(branch)
+        for c in sorted(set(pattern.classes)):
+            slots.append((b, tags[b].get(c), pairs[pattern.classes.index(c)].direction))
+        for group in pattern.concurrent:
+            centres.append((b, pairs[group[0]].point))
+    for (b1, t1, d1), (b2, t2, d2) in combinations(slots, 2):
+        if b1 != b2 and is_zero(cross(d1, d2)) and (t1 is None or t1 != t2):
+            return True
+    return not common_centre and any(b1 != b2 and p1 == p2
+                                     for (b1, p1), (b2, p2) in combinations(centres, 2))

@@ -65,6 +65,10 @@ def summary_table(result, limit: int = 25) -> str:
              f"{c['branch_candidates']} can contain the target, "
              f"{c['candidate_mechanisms']} candidate mechanisms, "
              f"{c['rejected_by_verification']} rejected by finite motion)"]
+    if "mixed_classes" in c:
+        lines.append(f"  mixed: {c['mixed_classes']} POC classes of legs, "
+                     f"{c['mixed_leg_sets']} class multisets tried, "
+                     f"{c['mixed_accepted']} give the target")
     if result.rows:
         width = max(len(r["structure"]) for r in result.rows[:limit])
         lines.append(f"  {'id':<10} {'structure':<{width}}  dof  κ   known")

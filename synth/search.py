@@ -38,9 +38,11 @@ from gapoc.rules.dof import loop_dimensions, platform_space
 
 from .assembly import (Assembly, assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
-                       mixed_notation, structure_notation)
+                       structure_notation)
 from .branches import generic_reference_point, instance_seed
 from .library import build_library
+from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
+                    mixed_assembly_words, mixed_leg_sets, mixed_structure)
 from .naming import known_name
 from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
@@ -53,7 +55,7 @@ __all__ = ["synthesize", "SynthesisResult", "mechanism_numbers", "float_screen_n
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
               "assembly", "assembly_symbols", "platform_poc", "type", "dof", "xi",
               "over_constraints", "derived", "actuation", "coupling_degree", "known_mechanism",
-              "verified", "status", "reason", "mechanism_file")
+              "leg_classes", "verified", "status", "reason", "mechanism_file")
 
 
 @dataclass
@@ -159,25 +161,35 @@ def evaluate_assemblies(task):
     return key, accepted, evaluated
 
 
-def _mixed_seed(keys):
-    return instance_seed("+".join(keys))
+def _mixed_seed(keys, assembly=None):
+    text = "+".join(keys)
+    if assembly is not None and not assembly.is_general:
+        text += f"#{assembly.direction}/{assembly.centre}"
+    return instance_seed(text)
 
 
 def evaluate_mixed(task):
-    """Whether one mixed leg set (general assembly) gives the target: ``(keys, ok)``."""
+    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``."""
     keys, a, b, allow_idle, expected = task
     patterns = [parse_key(k) for k in keys]
-    mechanism = build_mixed_mechanism(patterns, _mixed_seed(keys), expected)
-    ok = mechanism is not None and _accepts_mechanism(mechanism, a, b, allow_idle)
-    return keys, ok
+    accepted = []
+    for option in mixed_assembly_options(patterns):
+        if any(is_weaker_mixed(done, option) for done in accepted):
+            continue
+        mechanism = build_mixed_mechanism(patterns, _mixed_seed(keys, option), expected,
+                                          assembly=option)
+        if mechanism is not None and _accepts_mechanism(mechanism, a, b, allow_idle):
+            accepted.append(option)
+    return keys, accepted
 
 
 def _build_candidate(key, assembly, n, expected):
     """The mechanism and structure text of a symmetric (key) or mixed (tuple of keys) row."""
     if isinstance(key, tuple):
         patterns = [parse_key(k) for k in key]
-        structure = mixed_notation(patterns)
-        mechanism = build_mixed_mechanism(patterns, _mixed_seed(key), expected, name=structure)
+        structure = mixed_structure(patterns, assembly)
+        mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly), expected,
+                                          name=structure, assembly=assembly)
         return mechanism, structure, patterns
     pattern = parse_key(key)
     structure = structure_notation(pattern, n, assembly)
@@ -190,7 +202,8 @@ def verify_candidate(task):
     """Build the row of one accepted candidate: full-cycle analysis decides.
 
     ``key`` is a pattern key (a symmetric mechanism under ``assembly``) or a
-    tuple of keys, one per leg (a mixed mechanism, general assembly).
+    tuple of keys, one per leg (a mixed mechanism under a
+    :class:`~gapoc.synth.mixed.MixedAssembly`).
     """
     key, assembly, a, b, n, allow_idle, expected = task
     mechanism, structure, patterns = _build_candidate(key, assembly, n, expected)
@@ -207,16 +220,18 @@ def verify_candidate(task):
     if not report["full_cycle"].get("poses_agree", True):
         problems.append("two generic poses disagree")
     coupling = report["coupling"]
+    mixed = isinstance(key, tuple)
     row = {
         "target": target,
         "structure": structure,
         "n_branches": n,
         "branch_structures": " + ".join(structure_text(p) for p in patterns)
-        if isinstance(key, tuple) else structure_text(pattern),
+        if mixed else structure_text(pattern),
         "branch_poc": " | ".join(br["poc"] for br in report["branches"])
-        if isinstance(key, tuple) else report["branches"][0]["poc"],
-        "assembly": assembly_words(pattern, assembly),
-        "assembly_symbols": assembly_text(pattern, assembly),
+        if mixed else report["branches"][0]["poc"],
+        "assembly": mixed_assembly_words(assembly) if mixed else assembly_words(pattern, assembly),
+        "assembly_symbols": mixed_assembly_symbols(patterns, assembly) if mixed
+        else assembly_text(pattern, assembly),
         "platform_poc": platform["poc"],
         "type": platform["type"],
         "dof": report["dof"],
@@ -237,22 +252,17 @@ def verify_candidate(task):
     return row, mechanism
 
 
-#: how many branch types (fewest joints first) the mixed search combines
-MIXED_TYPES = 24
-
-
 def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
-    """Mixed leg sets: n − 1 legs of one type and one of another, general assembly."""
-    types = sorted(candidates, key=lambda k: (library.records[k].freedom, k))[:MIXED_TYPES]
-    tasks = []
-    for first in types:
-        for second in types:
-            if first != second:
-                keys = (first,) * (n - 1) + (second,)
-                tasks.append((keys, a, b, allow_idle,
-                              tuple(library.records[k].numbers for k in keys)))
-    results = run(_evaluate_mixed_chunk, chunked(tasks, 32))
-    return [keys for chunk in results for keys, ok in chunk if ok]
+    """Accepted mixed leg sets (one per class multiset, general assembly) and the counts."""
+    leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
+    described = dict(leg_sets)
+    tasks = [(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys))
+             for keys, _ in leg_sets]
+    results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
+    accepted = [(keys, option) for chunk in results for keys, options in chunk
+                for option in options]
+    return accepted, described, {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
+                                 "mixed_accepted": len(accepted)}
 
 
 def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = False,
@@ -262,9 +272,9 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                joint_types=("R", "P", "Pa")) -> SynthesisResult:
     """Run the whole synthesis for one target (see the module docstring).
 
-    With ``mixed``, also mechanisms of two branch types (n − 1 legs of one,
-    one of another, among the :data:`MIXED_TYPES` branch types with fewest
-    joints) in general assembly.
+    With ``mixed``, also mechanisms whose legs have different POC sets: one
+    representative mechanism per multiset of POC classes and minimal uniform
+    assembly (:mod:`gapoc.synth.mixed`).
     """
     a, b = parse_target(target)
     if not 1 <= max_joints <= 6:
@@ -302,14 +312,17 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     seconds["assemblies"] = lap()
     verify_tasks = [(key, option, a, b, n, allow_idle, library.records[key].numbers)
                     for key, option in accepted]
+    mixed_counts, leg_classes = {}, {}
     if mixed:
         def run(function, chunks):
             return run_tasks(function, chunks, jobs=jobs, backend=backend, scheduler=scheduler,
                              label="mixed", progress=progress)
 
-        for keys in _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
-            accepted.append((keys, Assembly((), ())))
-            verify_tasks.append((keys, Assembly((), ()), a, b, n, allow_idle,
+        mixed_sets, leg_classes, mixed_counts = _mixed_candidates(library, candidates, n, a, b,
+                                                                  allow_idle, run)
+        for keys, option in mixed_sets:
+            accepted.append((keys, option))
+            verify_tasks.append((keys, option, a, b, n, allow_idle,
                                  tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
     results = run_tasks(_verify_chunk, chunked(verify_tasks, 4), jobs=jobs, backend=backend,
@@ -320,8 +333,11 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     rows, rejected, mechanisms = [], [], {}
     name = target_name(a, b)
     for row, mechanism in pairs:
-        row["known_mechanism"] = known_name(row.pop("_patterns"), row.pop("_assembly"),
-                                            row["type"])
+        patterns, assembly = row.pop("_patterns"), row.pop("_assembly")
+        # the catalogue's named mechanisms are symmetric: a mixed row is none of them
+        row["known_mechanism"] = "" if isinstance(row["_key"], tuple) else \
+            known_name(patterns, assembly, row["type"])
+        row["leg_classes"] = leg_classes.get(row["_key"], "")
         row.pop("_freedom")
         (rows if row["verified"] else rejected).append((row, mechanism))
     out_rows = []
@@ -334,6 +350,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     counts.update({"branch_candidates": len(candidates), "assemblies_evaluated": assemblies_tried,
                    "candidate_mechanisms": len(accepted), "accepted": len(rows),
                    "rejected_by_verification": len(rejected)})
+    counts.update(mixed_counts)
     return SynthesisResult(name, out_rows[:len(rows)], out_rows[len(rows):], counts, mechanisms,
                            seconds)
 

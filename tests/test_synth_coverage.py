@@ -16,6 +16,8 @@ from pathlib import Path
 import pytest
 
 from gapoc import catalogue
+from gapoc.analysis import analyze
+from gapoc.notation import build_mechanism, parse_structure
 from gapoc.exact import cross, dot, is_zero, rank, sub
 from gapoc.mechanism import branch_pairs
 from gapoc.synth.assembly import assembly_options, assembly_text
@@ -76,6 +78,20 @@ def test_known_structures_are_found(target, structure, synthesis):
 def test_known_mechanisms_are_named(target, name, synthesis):
     names = {row["known_mechanism"] for row in run(synthesis, target).rows}
     assert name in names, f"{name} not named among the rows of {target}: {sorted(names - {''})}"
+
+
+@pytest.mark.parametrize("target", sorted(RUNS))
+def test_structure_texts_are_notation_of_the_row(target, synthesis):
+    """Every row's structure reads back with gapoc.notation; a sample, built from the
+    text alone, has the row's type and DOF (the text states every relation it needs)."""
+    rows = run(synthesis, target).rows
+    for row in rows:
+        assert len(parse_structure(row["structure"]).branches) == row["n_branches"], row
+    step = max(1, len(rows) // 12)
+    for row in rows[::step]:
+        report = analyze(build_mechanism(row["structure"], seed=5), at_configuration=False)
+        assert (report["platform"]["type"], report["dof"]) == (row["type"], row["dof"]), \
+            row["structure"]
 
 
 # --------------------------------------------------------------------------
