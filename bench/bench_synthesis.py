@@ -5,8 +5,8 @@ figures from another machine or another run):
 
 * ``targets``: every standard target at ``--max-joints``;
 * ``growth``: 3T0R at ``--growth-joints`` (3 4 5 by default; 6 only with
-  ``--allow-six``: it enumerates ~335,000 patterns and takes long), times as
-  ratios to the first size;
+  ``--allow-six``: it enumerates ~335,000 patterns and takes long) with
+  ``--growth-jobs`` workers (1 by default), times as ratios to the first size;
 * ``jobs``: 3T0R at ``--jobs-joints`` with ``--jobs-compare`` workers
   (1 2 by default), times as ratios to the first; ``same rows`` checks the
   accepted structures do not depend on the number of workers.
@@ -120,6 +120,7 @@ def main(argv=None):
     parser.add_argument("--max-joints", type=int, default=4, help="for the targets table")
     parser.add_argument("--jobs", type=int, default=1, help="workers for the targets table")
     parser.add_argument("--growth-joints", type=int, nargs="+", default=[3, 4, 5])
+    parser.add_argument("--growth-jobs", type=int, default=1, help="workers for the growth table")
     parser.add_argument("--allow-six", action="store_true",
                         help="allow 6 in --growth-joints (~335,000 patterns: long)")
     parser.add_argument("--jobs-compare", type=int, nargs="+", default=[1, 2])
@@ -141,9 +142,9 @@ def main(argv=None):
                     "target", rows)
     if "growth" in args.tables:
         sizes = sorted(set(args.growth_joints))
-        rows = [(n, measure("3T0R", n, 1, use_cache)) for n in sizes]
+        rows = [(n, measure("3T0R", n, args.growth_jobs, use_cache)) for n in sizes]
         base, first = rows[0][1], f"mj {sizes[0]}"
-        print_table("Growth: 3T0R, jobs 1, by max_joints", "max_joints", rows,
+        print_table(f"Growth: 3T0R, jobs {args.growth_jobs}, by max_joints", "max_joints", rows,
                     {f"× {first}": ratio(base, lambda m: m["total"]),
                      f"library × {first}": ratio(base, lambda m: m["seconds"]["library"]),
                      f"enum × {first}": ratio(base, lambda m: m["counts"]["enumerated"])})

@@ -3,17 +3,25 @@
 The rules predict a branch's POC numbers from its pattern alone; the engine
 (:func:`gapoc.synth.branches.branch_record`) computes exact ranks at generic
 integer instances.  Two independent ways to the same numbers, compared on
-every pattern with up to four joints, a deterministic sample with five and a
-sample with helical joints; then the SOC units of YANG.md, the laws the rules
-must obey, and the input checks.
+every branch the synthesiser enumerates by default (``--max-joints 5``,
+joints R, P, Pa: the library's records, shared with the synthesis tests
+through the session cache), every pattern with up to four joints (any
+number of right angles), every helical pattern with up to four joints
+(``--with-helical``) and a sample with six joints; then the SOC units of
+YANG.md, the laws the rules must obey, and the input checks.
+
+``python bench/check_union_rules.py`` runs the same comparison on any
+enumeration (helical five-joint, six joints) outside the test suite.
 """
 
 from __future__ import annotations
 
 import random
+import sys
 from collections import Counter
 from functools import lru_cache
 from itertools import combinations
+from pathlib import Path
 
 import pytest
 
@@ -24,7 +32,11 @@ from gapoc.rules.union import (PredictedPOC, atom_rank, predict_key, predict_poc
                                translation_span_rule)
 from gapoc.synth.branches import branch_numbers, branch_record, instance_seed, weaker_keys
 from gapoc.synth.instances import build_branch
+from gapoc.synth.library import build_library
 from gapoc.synth.patterns import BranchPattern, enumerate_patterns, parse_key, pattern_key
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from synth_fixtures import synth_cache  # noqa: E402,F401
 
 
 @lru_cache(maxsize=None)
@@ -33,22 +45,17 @@ def four_joint_keys():
 
 
 @lru_cache(maxsize=None)
-def five_joint_sample():
-    """Every 28th five-joint pattern in enumeration order (about 1500)."""
-    return tuple(pattern_key(p) for p in enumerate_patterns(5, min_joints=5))[::28]
+def six_joint_sample():
+    """Every 400th six-joint pattern of the default enumeration (about 750)."""
+    return tuple(pattern_key(p) for p in enumerate_patterns(6, min_joints=6,
+                                                            max_perpendicular=1))[::400]
 
 
-@lru_cache(maxsize=None)
-def helical_sample():
-    """Every 5th pattern with an H among those with up to four joints (about 1400)."""
-    keys = [pattern_key(p) for p in enumerate_patterns(4, helical=True) if "H" in p.kinds]
-    return tuple(keys[::5])
-
-
-def _disagreements(keys):
+def _disagreements(keys, records=None):
+    """``[(key, engine numbers, predicted numbers)]`` where the two differ."""
     out = []
     for key in keys:
-        engine = branch_record(key).numbers
+        engine = (records[key] if records is not None else branch_record(key)).numbers
         predicted = predict_key(key).numbers
         if engine != predicted:
             out.append((key, engine, predicted))
@@ -75,24 +82,35 @@ def test_every_pattern_up_to_four_joints_agrees_with_the_engine():
     assert not bad, _report(bad)
 
 
-def test_five_joint_sample_agrees_with_the_engine():
-    keys = five_joint_sample()
-    assert len(keys) > 1400 and all(len(parse_key(k).kinds) == 5 for k in keys)
+def test_every_enumerated_branch_agrees_with_the_engine(synth_cache):
+    """The synthesiser's default enumeration, every pattern (issue item 2)."""
+    library = build_library(5, jobs=2)
+    keys = [pattern_key(p) for p in enumerate_patterns(5, max_perpendicular=1)]
+    assert len(keys) > 30000 and set(keys) <= set(library.records)
+    assert sum(1 for k in keys if len(parse_key(k).kinds) == 5) > 25000
+    bad = _disagreements(keys, library.records)
+    assert not bad, _report(bad)
+
+
+def test_every_helical_branch_up_to_four_joints_agrees_with_the_engine(synth_cache):
+    library = build_library(4, helical=True, max_perpendicular=2, jobs=2)
+    keys = [pattern_key(p) for p in enumerate_patterns(4, helical=True, max_perpendicular=2)]
+    assert sum(1 for k in keys if "H" in parse_key(k).kinds) > 7000
+    bad = _disagreements(keys, library.records)
+    assert not bad, _report(bad)
+
+
+def test_six_joint_sample_agrees_with_the_engine():
+    keys = six_joint_sample()
+    assert len(keys) > 500 and all(len(parse_key(k).kinds) == 6 for k in keys)
     bad = _disagreements(keys)
     assert not bad, _report(bad)
 
 
-def test_helical_sample_agrees_with_the_engine():
-    keys = helical_sample()
-    assert len(keys) > 1000
-    bad = _disagreements(keys)
-    assert not bad, _report(bad)
-
-
-# Keys where branch_record disagreed with the rules when these tests were written.  Both of
-# the record's instances carry a relation the pattern does not state (three axis directions
-# in one plane, or two non-adjacent axes at right angles), which build_branch does not rule
-# out; fresh instances give the rules' numbers.
+# Keys where branch_record once disagreed with the rules: both of the record's instances
+# carried a relation the pattern does not state (three axis directions in one plane, or two
+# non-adjacent axes at right angles).  build_branch now refuses such instances; the records
+# and fresh instances must give the rules' numbers.
 NON_GENERIC_RECORDS = (
     "R.R.R.Pa.R|0.1.2.3.0|0-3,2-3||",
     "R.R.P.R.Pa|0.1.2.3.0|0-1,1-2|0-1|",
@@ -118,18 +136,20 @@ def _unstated_relation(pattern, branch) -> bool:
 
 
 @pytest.mark.parametrize("key", NON_GENERIC_RECORDS)
-def test_known_disagreements_come_from_non_generic_instances(key):
+def test_once_non_generic_records_now_agree(key):
     pattern = parse_key(key)
     predicted = predict_key(key).numbers
+    assert branch_record(key).numbers == predicted
+    for salt in (0, 1):
+        branch = build_branch(pattern, random.Random(instance_seed(key, salt)))
+        assert not _unstated_relation(pattern, branch), (key, salt)
     fresh = Counter()
     for seed in range(15):
         branch = build_branch(pattern, random.Random(1000 + seed))
-        fresh[branch_numbers(branch)] += 1
-    assert fresh.most_common(1)[0][0] == predicted, (key, fresh)
-    if branch_record(key).numbers != predicted:
-        for salt in (0, 1):
-            branch = build_branch(pattern, random.Random(instance_seed(key, salt)))
-            assert _unstated_relation(pattern, branch), (key, salt)
+        if branch is not None:
+            assert not _unstated_relation(pattern, branch), (key, seed)
+            fresh[branch_numbers(branch)] += 1
+    assert set(fresh) == {predicted}, (key, fresh)
 
 
 # --------------------------------------------------------------------------
