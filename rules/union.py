@@ -400,11 +400,11 @@ def parallel_axis_atoms(pattern):
         if plain:
             names = "∥".join(_label(pattern, m[0]) for m in sorted([root] + plain))
             k = len(plain)
-            out.append(((("plane", c),) * k, f"rule 4: {names} → t{_SUP[k]}(⊥{normal})"))
+            out.append(((("plane", c),) * k, f"rule 4: {names} → t{_SUP[min(k, 2)]}(⊥{normal})"))
         if pitched:
             names = "∥".join(_label(pattern, m[0]) for m in sorted([root] + pitched))
             out.append(((_SPACE,) * len(pitched),
-                        f"rule 8: {names} with a pitch → t{_SUP[len(pitched)]} off the "
+                        f"rule 8: {names} with a pitch → t{_SUP[min(len(pitched), 3)]} off the "
                         f"plane ⊥{normal}"))
     for (g, h), shared in sorted(between.items()):
         if len(shared) == 1:

@@ -52,7 +52,8 @@ def _targets(targets, targets_file):
 @click.option("--allow-redundant", is_flag=True, help="Keep rank-degenerate branches.")
 @click.option("--allow-idle", is_flag=True, help="Keep mechanisms with idle motions.")
 @click.option("--mixed", is_flag=True,
-              help="Also mechanisms of two branch types (general assembly).")
+              help="Also mechanisms whose legs are different branch types: every multiset "
+                   "of leg POC classes, uniform assembly conditions.")
 @click.option("--keep-rejected", is_flag=True,
               help="Also write rows that finite motion rejected, with the reason.")
 @click.option("--jobs", type=int, default=None, show_default="all cores",

@@ -9,6 +9,7 @@ own joints and says which relations survive.
 Examples
 --------
 >>> import random
+from itertools import combinations
 >>> from gapoc.synth.patterns import BranchPattern
 >>> rrr = BranchPattern(("R", "R", "R"), (0, 0, 0), frozenset(), (), ())
 >>> branch = build_branch(rrr, random.Random(1))
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import random
 from fractions import Fraction
+from itertools import combinations
 
 from gapoc.exact import cross, dot, is_zero, primitive, sub
 from gapoc.mechanism import Branch, Joint, branch_pairs
@@ -109,9 +111,41 @@ def build_branch(pattern, rng: random.Random, *, branch_number: int | None = Non
         strict = not (directions or normal_to)
         if relations_hold(pattern, branch, exact_only=True) and _pa_generic(pattern, branch,
                                                                             assigned) and \
+                _positions_generic(pattern, branch) and \
                 (not strict or _no_accidental_directions(pattern, assigned)):
             return branch
     return None
+
+
+def _positions_generic(pattern, branch) -> bool:
+    """No accidental relation among positions that would lower a rank.
+
+    Two parallel R/H axes must not lie on one line, and the translation a
+    pair of them generates (``s × (q − p)``) must be parallel to no other
+    such translation, no P direction and no Pa translation; a Pa crank must
+    be parallel to no axis.  (Found by comparing the engine with Yang's
+    union rules on every enumerated branch: ``R∥Pa∥H∥R`` drawn with R1 and R4
+    on one line, or with the Pa translation ∥ the R1–R4 offset, loses a
+    translation.)
+    """
+    pairs = branch_pairs(branch)
+    located = [(i, p) for i, p in enumerate(pairs)
+               if pattern.kinds[i] in ("R", "H") and p.point is not None]
+    offsets = []
+    for (i, p), (j, q) in combinations(located, 2):
+        if pattern.classes[i] != pattern.classes[j]:
+            continue
+        offset = cross(p.direction, sub(q.point, p.point))
+        if is_zero(offset):
+            return False
+        offsets.append(offset)
+    moving = [p.direction for i, p in enumerate(pairs) if pattern.kinds[i] == "P"]
+    moving += [cross(j.axis, j.crank) for j in branch.joints if j.type == "Pa"]
+    for k, offset in enumerate(offsets):
+        if any(is_zero(cross(offset, other)) for other in offsets[:k] + moving):
+            return False
+    cranks = [j.crank for j in branch.joints if j.type == "Pa"]
+    return not any(is_zero(cross(c, p.direction)) for c in cranks for p in pairs)
 
 
 def _no_accidental_directions(pattern, assigned):
