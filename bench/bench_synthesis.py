@@ -62,6 +62,8 @@ def measure(target, max_joints, jobs=1, use_cache=True):
         else:
             os.environ["GAPOC_CACHE"] = previous
         shutil.rmtree(folder, ignore_errors=True)
+    print(f"[{datetime.now(timezone.utc):%H:%M} UTC] {target} max_joints {max_joints} jobs {jobs}: "
+          f"{total:.1f} s, {result.seconds}, {result.counts}", file=sys.stderr, flush=True)
     return {"total": total, "seconds": result.seconds, "counts": result.counts,
             "structures": tuple(row["structure"] for row in result.rows)}
 
