@@ -1,10 +1,11 @@
 """Assembly conditions: how the branches of a parallel mechanism are placed.
 
-For every rotation class of a branch pattern (a group of parallel R or H
-axes) the vocabulary offers three conditions across the branches, from
-weak to strong: ``general`` (independent directions), ``normal`` (every
-branch's axis perpendicular to one common direction d) and ``parallel``
-(every branch's axis parallel to one common direction d).  For every
+For every class of parallel axes of a branch pattern (a group of parallel
+R or H axes, and, for targets with fewer than three translations, a group
+of P directions or Pa pivots) the vocabulary offers three conditions across
+the branches, from weak to strong: ``general`` (independent directions),
+``normal`` (every branch's axis perpendicular to one common direction d) and
+``parallel`` (every branch's axis parallel to one common direction d).  For every
 concurrent group: ``general`` or ``common`` (one common point o for all
 branches).  An assembly is weaker than another when each of its conditions
 is weaker or equal.
@@ -64,9 +65,21 @@ def rotation_classes(pattern):
                    if k in ("R", "H") and i not in s_axes})
 
 
-def assembly_options(pattern):
-    """Every assembly of the vocabulary for a symmetric mechanism of ``pattern``."""
-    classes = rotation_classes(pattern)
+def direction_classes(pattern):
+    """Every class of axes an assembly condition can address: rotation classes and the
+    classes of prismatic directions (P, Pa pivots), not the axes of an S."""
+    s_axes = {i for g in pattern.concurrent if len(g) == 3 and len(g) < pattern.size for i in g}
+    return sorted({c for i, c in enumerate(pattern.classes) if i not in s_axes})
+
+
+def assembly_options(pattern, prismatic: bool = True):
+    """Every assembly of the vocabulary for a symmetric mechanism of ``pattern``.
+
+    ``prismatic=False`` leaves classes of prismatic directions (P, Pa pivots
+    with no R or H) general: when every branch already has all three
+    translations (a target with 3T), aligning them changes nothing.
+    """
+    classes = direction_classes(pattern) if prismatic else rotation_classes(pattern)
     groups = range(len(pattern.concurrent))
     options = []
     for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes)):

@@ -9,7 +9,6 @@ own joints and says which relations survive.
 Examples
 --------
 >>> import random
-from itertools import combinations
 >>> from gapoc.synth.patterns import BranchPattern
 >>> rrr = BranchPattern(("R", "R", "R"), (0, 0, 0), frozenset(), (), ())
 >>> branch = build_branch(rrr, random.Random(1))

@@ -9,8 +9,10 @@ Stages (each counted in :attr:`SynthesisResult.counts`):
 3. assemblies (:mod:`gapoc.synth.assembly`), weakest first: a symmetric
    mechanism of ``N`` copies is built as a generic instance and intersected
    exactly; it is kept when its platform type is the target and its DOF
-   equals the target's dimension (no idle motion unless asked) and no weaker
-   assembly of the same branches already does it;
+   equals the target's dimension (no idle motion unless asked), a second
+   independent instance agrees (a third breaks a tie), and no weaker
+   assembly of the same branches already does it; with ``mixed``, the same
+   for legs of different types (:mod:`gapoc.synth.mixed`);
 4. verification: the full-cycle analysis (finite motion of the whole
    mechanism) must confirm type and DOF; rows that fail are counted and left
    out (or written with their reason).
@@ -137,35 +139,57 @@ def _accepts_mechanism(mechanism, a, b, allow_idle):
     return _accepts(mechanism_numbers(mechanism), a, b, allow_idle)
 
 
-def _seed(key, assembly):
-    return instance_seed(key + assembly_text(parse_key(key), assembly))
+def _seed(key, assembly, salt=0):
+    return instance_seed(key + assembly_text(parse_key(key), assembly), salt)
+
+
+def _accepted_generically(build, a, b, allow_idle):
+    """Whether independent generic instances give the target: ``build(salt)`` draws one.
+
+    An instance with small integer coordinates can carry a relation no one
+    asked for (three directions in one plane across legs), and the search
+    would select exactly such instances.  The first instance decides only
+    when a second, independent one agrees; otherwise a third breaks the tie.
+    Returns ``(accepted, number of instances built)``.
+    """
+    first = build(0)
+    if first is None:
+        return False, 0
+    if not _accepts_mechanism(first, a, b, allow_idle):
+        return False, 1
+    votes = [True]
+    for salt in (1, 2):
+        mechanism = build(salt)
+        votes.append(mechanism is not None and _accepts_mechanism(mechanism, a, b, allow_idle))
+        if votes[-1] and salt == 1:
+            return True, 2
+    return sum(votes) >= 2, 3
 
 
 def evaluate_assemblies(task):
     """Accepted minimal assemblies of one branch key: ``(key, [Assembly...], evaluated)``."""
     key, a, b, n, allow_idle, expected = task
     pattern = parse_key(key)
-    options = sorted(assembly_options(pattern),
+    options = sorted(assembly_options(pattern, prismatic=a < 3),
                      key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
     accepted, evaluated = [], 0
     for option in options:
         if any(is_weaker(done, option) for done in accepted):
             continue
-        mechanism = build_parallel_mechanism(pattern, n, option, _seed(key, option),
-                                             expected=expected)
-        if mechanism is None:
-            continue
-        evaluated += 1
-        if _accepts_mechanism(mechanism, a, b, allow_idle):
+        ok, built = _accepted_generically(
+            lambda salt: build_parallel_mechanism(pattern, n, option, _seed(key, option, salt),
+                                                  expected=expected), a, b, allow_idle)
+        evaluated += built > 0
+        if ok:
             accepted.append(option)
     return key, accepted, evaluated
 
 
-def _mixed_seed(keys, assembly=None):
+def _mixed_seed(keys, assembly=None, salt=0):
     text = "+".join(keys)
     if assembly is not None and not assembly.is_general:
         text += f"#{assembly.direction}/{assembly.centre}"
-    return instance_seed(text)
+    return instance_seed(text, salt)
 
 
 def evaluate_mixed(task):
@@ -176,9 +200,10 @@ def evaluate_mixed(task):
     for option in mixed_assembly_options(patterns):
         if any(is_weaker_mixed(done, option) for done in accepted):
             continue
-        mechanism = build_mixed_mechanism(patterns, _mixed_seed(keys, option), expected,
-                                          assembly=option)
-        if mechanism is not None and _accepts_mechanism(mechanism, a, b, allow_idle):
+        ok, _ = _accepted_generically(
+            lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
+                                               expected, assembly=option), a, b, allow_idle)
+        if ok:
             accepted.append(option)
     return keys, accepted
 

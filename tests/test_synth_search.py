@@ -152,3 +152,42 @@ def test_invalid_options_raise(options, synth_cache):
 def test_invalid_targets_raise(target):
     with pytest.raises(TargetError, match="accepted"):
         synthesize(target, max_joints=2)
+
+
+# --------------------------------------------------------------------------
+# one instance never decides
+
+
+def test_acceptance_needs_a_second_instance(monkeypatch):
+    from gapoc.synth import search
+
+    verdicts = {}
+    monkeypatch.setattr(search, "_accepts_mechanism", lambda m, a, b, idle: verdicts[m])
+
+    def decide(*votes):
+        verdicts.clear()
+        verdicts.update({salt: vote for salt, vote in enumerate(votes)})
+        return search._accepted_generically(lambda salt: salt, 2, 0, False)
+
+    assert decide(True, True, False) == (True, 2)      # two agree: no third
+    assert decide(True, False, False) == (False, 3)    # a special first instance
+    assert decide(True, False, True) == (True, 3)      # a special second instance
+    assert decide(False, True, True) == (False, 1)     # the first instance must pass
+    assert search._accepted_generically(lambda salt: None, 2, 0, False) == (False, 0)
+
+
+def test_a_special_instance_is_outvoted():
+    """2-{-P∥U-P-}[1∥d] once passed as 2T0R: its first instance has the legs' last P
+    directions in one plane with d, which the assembly does not state."""
+    from gapoc.synth import search
+    from gapoc.synth.assembly import Assembly
+
+    key = "P.R.R.P|0.0.1.2||1-2|"
+    option = Assembly(((0, "parallel"), (1, "general"), (2, "general")), ((0, "general"),))
+    pattern = parse_key(key)
+    first = build_parallel_mechanism(pattern, 2, option, search._seed(key, option))
+    assert search._accepts_mechanism(first, 2, 0, False)           # the special instance
+    ok, built = search._accepted_generically(
+        lambda salt: build_parallel_mechanism(pattern, 2, option, search._seed(key, option, salt)),
+        2, 0, False)
+    assert (ok, built) == (False, 3)
