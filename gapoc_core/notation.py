@@ -1410,6 +1410,12 @@ def _accidental(plan, directions, cranks, bases, entities, points):
         stated = k2 in neighbours[k1] or k1 in neighbours[k2]
         if (_dot(v1, v2) == 0) != stated:
             note("direction", ("⊥", k1, k2), f"{name(k1)} ⊥ {name(k2)}")
+    # a named direction no axis follows (every axis ⊥ it) must still be a direction of
+    # its own: parallel to another named direction or to an axis group it would state more
+    for r in sorted(plan.virtual):
+        for k, v in [(g, directions[g]) for g in sorted(resolved.groups) if g != r]:
+            if not any(_cross(directions[r], v)) and ("∥", k, r) not in found:
+                note("direction", ("∥named", r, k), f"{name(r)} ∥ {name(k)}")
     for (k1, v1), (k2, v2), (k3, v3) in combinations(vectors, 3):
         if _det(v1, v2, v3) == 0 and not (neighbours[k1] & neighbours[k2] & neighbours[k3]):
             note("direction", ("coplanar", k1, k2, k3),
@@ -1601,16 +1607,24 @@ def _search(plan, rng):
             evidence.append(found)
             implied = _implied(evidence)
             if implied and set(found) <= set(implied):
-                if best is None or len(found) < len(best[1]):
+                if best is None or _cost(found) < _cost(best[1]):
                     best = (geometry, found)
                 break
             for _, message in found.values():
                 problems[message] = problems.get(message, 0) + 1
-        if draws >= _ATTEMPTS or (best is not None and k + 1 >= _ORDERS_WHEN_FORCED):
+        if draws >= _ATTEMPTS or (best is not None and k + 1 >= _ORDERS_WHEN_FORCED
+                                  and not _cost(best[1])[0]):
             break
     if best is not None:
         return best[0], best[1], problems
     return None, None, problems
+
+
+def _cost(found):
+    """How special an instance with implied relations is: first the named directions
+    parallel to something (two names mean two directions: ``[1∥d, 2⊥d2]`` where d2 ∥ d
+    would also solve the relations), then the number of relations."""
+    return sum(1 for key in found if key[0] == "∥named"), len(found)
 
 
 def _implied_note(found):

@@ -14,8 +14,8 @@ Examples
 --------
 >>> from gapoc.synth.patterns import parse_key
 >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
->>> len(assembly_options(rps))
-6
+>>> len(assembly_options(rps, prismatic=False)), len(assembly_options(rps))   # the P too
+(6, 18)
 >>> a = Assembly(((0, "normal"),), ((0, "general"),))
 >>> assembly_text(rps, a), assembly_words(rps, a)
 ('[1⊥d]', 'axis 1 (R) of every branch ⊥ one common direction d')

@@ -148,8 +148,10 @@ def _accepted_generically(build, a, b, allow_idle):
 
     An instance with small integer coordinates can carry a relation no one
     asked for (three directions in one plane across legs), and the search
-    would select exactly such instances.  The first instance decides only
-    when a second, independent one agrees; otherwise a third breaks the tie.
+    would select exactly such instances.  The first instance (the one the
+    row is built from) must pass, and a second independent one must agree;
+    when it does not, a third breaks the tie.  Draws whose conditions cannot
+    be met are skipped; without a second instance nothing is accepted.
     Returns ``(accepted, number of instances built)``.
     """
     first = build(0)
@@ -157,13 +159,30 @@ def _accepted_generically(build, a, b, allow_idle):
         return False, 0
     if not _accepts_mechanism(first, a, b, allow_idle):
         return False, 1
-    votes = [True]
-    for salt in (1, 2):
+    built, against = 1, 0
+    for salt in range(1, 7):              # draws the conditions cannot meet are skipped
         mechanism = build(salt)
-        votes.append(mechanism is not None and _accepts_mechanism(mechanism, a, b, allow_idle))
-        if votes[-1] and salt == 1:
-            return True, 2
-    return sum(votes) >= 2, 3
+        if mechanism is None:
+            continue
+        built += 1
+        if _accepts_mechanism(mechanism, a, b, allow_idle):
+            return True, built
+        against += 1
+        if against == 2:
+            return False, built
+    return False, built
+
+
+def _second_opinion(build, a, b, allow_idle):
+    """Whether the next two instances that can be built (after the first) both pass."""
+    votes = []
+    for salt in range(1, 7):
+        mechanism = build(salt)
+        if mechanism is not None:
+            votes.append(_accepts_mechanism(mechanism, a, b, allow_idle))
+            if len(votes) == 2:
+                break
+    return votes == [True, True]
 
 
 def evaluate_assemblies(task):
@@ -172,16 +191,27 @@ def evaluate_assemblies(task):
     pattern = parse_key(key)
     options = sorted(assembly_options(pattern, prismatic=a < 3),
                      key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
-    accepted, evaluated = [], 0
+    def build(option):
+        return lambda salt: build_parallel_mechanism(pattern, n, option,
+                                                     _seed(key, option, salt), expected=expected)
+
+    accepted, evaluated, failed_first = [], 0, []
     for option in options:
         if any(is_weaker(done, option) for done in accepted):
             continue
-        ok, built = _accepted_generically(
-            lambda salt: build_parallel_mechanism(pattern, n, option, _seed(key, option, salt),
-                                                  expected=expected), a, b, allow_idle)
+        ok, built = _accepted_generically(build(option), a, b, allow_idle)
         evaluated += built > 0
         if ok:
             accepted.append(option)
+        elif built == 1:
+            failed_first.append(option)
+    # a special first instance can also reject: each weaker option of an accepted one
+    # that failed only there gets two more instances, and replaces it if both pass
+    for option in failed_first:
+        if any(is_weaker(option, done) for done in accepted) and _second_opinion(
+                build(option), a, b, allow_idle):
+            accepted = [done for done in accepted if not is_weaker(option, done)] + [option]
+    accepted.sort(key=options.index)
     return key, accepted, evaluated
 
 

@@ -104,10 +104,14 @@ def test_accepted_assemblies_are_minimal(small):
                 if not is_weaker(weaker, x):
                     continue
                 special += 1
-                mechanism = build_parallel_mechanism(
-                    pattern, max(2, a + b), weaker,
-                    instance_seed(key + assembly_text(pattern, weaker)))
-                assert mechanism is None or not _accepts(mechanism, a, b), \
+                # two instances the search never drew; a special one may pass alone
+                passes = 0
+                for salt in (7, 8):
+                    mechanism = build_parallel_mechanism(
+                        pattern, max(2, a + b), weaker,
+                        instance_seed(key + assembly_text(pattern, weaker), salt))
+                    passes += mechanism is not None and _accepts(mechanism, a, b)
+                assert passes < 2, \
                     (key, assembly_text(pattern, weaker), "is weaker and gives the target")
     assert special > 0  # some accepted rows need an assembly condition
 
@@ -174,6 +178,13 @@ def test_acceptance_needs_a_second_instance(monkeypatch):
     assert decide(True, False, True) == (True, 3)      # a special second instance
     assert decide(False, True, True) == (False, 1)     # the first instance must pass
     assert search._accepted_generically(lambda salt: None, 2, 0, False) == (False, 0)
+    # draws that cannot be built are skipped, and one instance alone is not enough
+    verdicts.clear()
+    verdicts.update({0: True, 3: True})
+    assert search._accepted_generically(lambda salt: salt if salt in (0, 3) else None,
+                                        2, 0, False) == (True, 2)
+    assert search._accepted_generically(lambda salt: salt if salt == 0 else None,
+                                        2, 0, False) == (False, 1)
 
 
 def test_a_special_instance_is_outvoted():
