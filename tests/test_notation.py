@@ -267,7 +267,9 @@ def test_assembly_can_make_axes_of_different_branches_one_line():
     centres = {b.joints[1].point for b in m.branches}
     first_axes = {b.joints[1].axes[0] for b in m.branches}
     assert len(centres) == 1 and len(first_axes) == 1     # U·1a of every leg: one line
-    assert m.notes == ()
+    # axis 1 of every leg ⊥ d and ⊥ d2 (through axis 2): the instance has d ∥ d2 and says so
+    assert m.notes == ("relations implied by the structure, true in every instance: "
+                       "direction d ∥ axis 2 of branch 1 (U12a)",)
     with pytest.raises(NotationError, match="unless they are coaxial"):
         parse_structure("2-{-R-R-R-}[1∥d, 3∥d, 1,3@o]")     # inside one branch: say coaxial
 
