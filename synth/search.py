@@ -38,7 +38,7 @@ from gapoc.mechanism import branch_pairs, twist
 from gapoc.subspace import Subspace
 from gapoc.rules.dof import loop_dimensions, platform_space
 
-from .assembly import (Assembly, assembly_options, assembly_text, assembly_words,
+from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
                        structure_notation)
 from .branches import generic_reference_point, instance_seed
