@@ -141,6 +141,7 @@ _SEPARATORS = (("_|_", "⊥"), ("||", "∥"), ("∥", "∥"), ("‖", "∥"), ("
                ("-", "-"), ("−", "-"), ("–", "-"))
 _PUNCTUATION = "{}[](),;+@"
 _SYMBOL = {"parallel": "∥", "perpendicular": "⊥", "through": "@"}
+_KIND = {symbol: kind for kind, symbol in _SYMBOL.items()}
 _ASCII = {"∥": "||", "⊥": "_|_"}
 
 #: draws of the whole geometry before giving up on a generic instance
@@ -793,7 +794,7 @@ def _common_name(reader, what):
 
 def _own_condition(reader, joints, a, first, symbol, conditions):
     """A clause ``a∥d``, ``a⊥d`` or ``a@o``: this branch's axis and a common name."""
-    kind = {"∥": "parallel", "⊥": "perpendicular", "@": "through"}[symbol]
+    kind = _KIND[symbol]
     table = _axis_table(joints)
     if kind == "through" and table[a - 1][1] not in _LOCATED and table[a - 1][1] != "S":
         raise reader.error(f"axis {a} is a {table[a - 1][1]} axis: a direction without a "
@@ -906,19 +907,14 @@ def _assembly_block(reader, branches):
         if (token.kind == "sep" and token.value in "∥⊥") or \
                 (token.kind == "punct" and token.value == "@"):
             reader.take()
-            target = reader.peek()
-            if target.kind != "name" or target.value in _RESERVED:
-                raise reader.error("expected a name for the common "
-                                   f"{'point' if token.value == '@' else 'direction'} "
-                                   f"(such as {'o' if token.value == '@' else 'd'})", target)
-            reader.take()
-            kind = {"∥": "parallel", "⊥": "perpendicular", "@": "through"}[token.value]
+            kind = _KIND[token.value]
+            target = _common_name(reader, "point" if kind == "through" else "direction")
             every = any(a == "all" for a, _ in pending)
             axes = tuple(sorted({a for a, _ in pending if a != "all"}))
-            condition = Assembly(kind, target.value, () if every else axes, every)
+            condition = Assembly(kind, target, () if every else axes, every)
             so_far = Structure(tuple(branches))
             for a, at in pending:
-                single = Assembly(kind, target.value, () if a == "all" else (a,), a == "all")
+                single = Assembly(kind, target, () if a == "all" else (a,), a == "all")
                 for b in range(len(branches)):
                     try:
                         _assembly_axes(so_far, single, b, "")

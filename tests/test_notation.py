@@ -526,6 +526,14 @@ def test_looks_like_notation():
     ("{-R-R-}+", 9, "to start a branch"),
     ("-R-R", 1, "needs braces"),
     ("100-R", 1, "too many"),
+    # conditions of one branch
+    ("{-P-P-; 1@o}+{-R-R-}", 9, "cannot pass through a point"),
+    ("{-R-R-; 1∥}+{-R-R-}", 11, "expected an axis number or the name of a common direction"),
+    ("{-R-R-; 1∥all}+{-R-R-}", 11, "expected a name for the common direction"),
+    ("{-R-R-; 1@d}+{-R-R-}[1∥d]", 22, "used both as a direction"),
+    ("{-R-R-; 1∥d, 1⊥d}+{-R-R-}", 14, "both parallel and perpendicular"),
+    ("{-R-S-; 2∥d}+{-R-R-}", 9, "S axes cannot be referenced"),
+    ("{-R-R-; 1@}+{-R-R-}", 11, "expected a name for the common point"),
 ])
 def test_errors_name_the_position_and_what_was_expected(text, position, fragment):
     with pytest.raises(NotationError) as caught:
@@ -619,22 +627,6 @@ def test_branch_conditions_are_honoured_by_the_instance():
     assert cross(first[0], free) != (0, 0, 0)
     assert analyze(mechanism)["platform"]["type"] == "3T0R"   # the free leg's R axes differ
     assert analyze(build_mechanism(MIXED_SCHOENFLIES, seed=4))["platform"]["type"] == "3T1R"
-
-
-@pytest.mark.parametrize("text, position, words", [
-    ("{-P-P-; 1@o}+{-R-R-}", 9, "cannot pass through a point"),
-    ("{-R-R-; 1∥}+{-R-R-}", 11, "expected an axis number or the name of a common direction"),
-    ("{-R-R-; 1∥all}+{-R-R-}", 11, "expected a name for the common direction"),
-    ("{-R-R-; 1@d}+{-R-R-}[1∥d]", 22, "used both as a direction"),
-    ("{-R-R-; 1∥d, 1⊥d}+{-R-R-}", 14, "both parallel and perpendicular"),
-    ("{-R-S-; 2∥d}+{-R-R-}", 9, "S axes cannot be referenced"),
-    ("{-R-R-; 1@}+{-R-R-}", 11, "expected a name for the common point"),
-])
-def test_bad_branch_conditions_are_refused(text, position, words):
-    with pytest.raises(NotationError) as caught:
-        parse_structure(text)
-    message = str(caught.value)
-    assert f"character {position} " in message and words in message, message
 
 
 @pytest.mark.parametrize("text", ["3-{-P-S-}[2,3,4@o]", "3-{-R-S-}[2@o]",
