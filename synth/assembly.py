@@ -35,11 +35,12 @@ from .patterns import axis_numbers, structure_text
 
 __all__ = ["Assembly", "assembly_options", "is_weaker", "assembly_text", "assembly_words",
            "build_parallel_mechanism", "build_mixed_mechanism", "structure_notation",
-           "DIRECTION_CONDITIONS", "rotation_classes"]
+           "DIRECTION_CONDITIONS", "CONDITION_RANK", "rotation_classes"]
 
 DIRECTION_CONDITIONS = ("general", "normal", "parallel")
 _CENTRE_CONDITIONS = ("general", "common")
-_RANK = {"general": 0, "normal": 1, "parallel": 2, "common": 1}
+#: how strong each condition is (weakest 0); sorts options weakest first
+CONDITION_RANK = {"general": 0, "normal": 1, "parallel": 2, "common": 1}
 _LEG_ATTEMPTS = 20
 
 
@@ -91,7 +92,7 @@ def assembly_options(pattern, prismatic: bool = True):
 def is_weaker(a: Assembly, b: Assembly) -> bool:
     """Whether ``a`` asks strictly less than ``b`` (same pattern)."""
     pairs = list(zip(a.directions, b.directions)) + list(zip(a.centres, b.centres))
-    ranks = [(_RANK[x[1]], _RANK[y[1]]) for x, y in pairs]
+    ranks = [(CONDITION_RANK[x[1]], CONDITION_RANK[y[1]]) for x, y in pairs]
     weaker_or_equal = all(
         x[1] == y[1] or x[1] == "general" or (x[1] == "normal" and y[1] == "parallel")
         for x, y in pairs)
@@ -187,8 +188,9 @@ def build_parallel_mechanism(pattern, branches: int, assembly: Assembly, seed: i
                            lambda b: (directions, normal_to, common_point))
         if built is None:
             return None
-        if not unstated_across_legs([pattern] * branches, built, stated_parallel,
-                                    lambda g: ("group", g) if g in common else None, ranks):
+        if not unstated_across_legs([pattern] * branches, built,
+                                    lambda b, c: stated_parallel(c),
+                                    lambda b, g: ("group", g) if g in common else None, ranks):
             break
     if _legs_coincide(built):
         return None
@@ -219,15 +221,16 @@ def _draw_legs(patterns, rng, expected, conditions):
     return built
 
 
-def unstated_across_legs(patterns, legs, stated_parallel, stated_centre, ranks=None) -> bool:
+def unstated_across_legs(patterns, legs, parallel_tag, centre_tag, ranks=None) -> bool:
     """Whether the legs are related in a way the assembly does not state.
 
-    Two direction classes of different legs must not be parallel unless
-    ``stated_parallel`` gives both the same tag; two concurrent groups of
-    different legs must not share their centre unless ``stated_centre``
-    gives both the same tag; with ``ranks``, the directions of one class
-    across the legs (symmetric legs) must span ``ranks(class)`` dimensions
-    (three general directions in one plane would be a ``normal`` assembly).
+    Two direction classes of different legs (leg ``b``, class ``c``) must not
+    be parallel unless ``parallel_tag(b, c)`` gives both the same tag (not
+    None); two concurrent groups of different legs must not share their
+    centre unless ``centre_tag(b, g)`` gives both the same tag; with
+    ``ranks``, the directions of one class across the legs (symmetric legs)
+    must span ``ranks(class)`` dimensions (three general directions in one
+    plane would be a ``normal`` assembly).
     """
     from gapoc.exact import rank as exact_rank
 
@@ -240,13 +243,13 @@ def unstated_across_legs(patterns, legs, stated_parallel, stated_centre, ranks=N
             centres.append((b, g, pairs[group[0]].point))
     for (b1, c1, d1), (b2, c2, d2) in combinations(slots, 2):
         if b1 != b2 and is_zero(cross(d1, d2)):
-            tag = stated_parallel(c1) if c1 == c2 or patterns[b1] != patterns[b2] else None
-            if tag is None or tag != stated_parallel(c2):
+            tag = parallel_tag(b1, c1)
+            if tag is None or tag != parallel_tag(b2, c2):
                 return True
     for (b1, g1, p1), (b2, g2, p2) in combinations(centres, 2):
         if b1 != b2 and p1 == p2:
-            tag = stated_centre(g1)
-            if tag is None or tag != stated_centre(g2):
+            tag = centre_tag(b1, g1)
+            if tag is None or tag != centre_tag(b2, g2):
                 return True
     if ranks is not None:
         for c in sorted(set(patterns[0].classes)):
@@ -305,26 +308,11 @@ def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mecha
         built = _draw_legs(patterns, rng, expected, conditions)
         if built is None:
             return None
-        tags = [{c: "d" for c in classes} if direction == "parallel" else {}
-                for classes in rotation]
-        if not _unstated_mixed(patterns, built, tags, centre == "common"):
+        if not unstated_across_legs(
+                patterns, built,
+                lambda b, c: "d" if direction == "parallel" and c in rotation[b] else None,
+                lambda b, g: "o" if centre == "common" else None):
             break
     if _legs_coincide(built):
         return None
     return Mechanism(name, tuple(built))
-
-
-def _unstated_mixed(patterns, built, tags, common_centre):
-    """:func:`unstated_across_legs` for legs of different patterns (tags per leg)."""
-    slots, centres = [], []
-    for b, (pattern, branch) in enumerate(zip(patterns, built)):
-        pairs = branch_pairs(branch)
-        for c in sorted(set(pattern.classes)):
-            slots.append((b, tags[b].get(c), pairs[pattern.classes.index(c)].direction))
-        for group in pattern.concurrent:
-            centres.append((b, pairs[group[0]].point))
-    for (b1, t1, d1), (b2, t2, d2) in combinations(slots, 2):
-        if b1 != b2 and is_zero(cross(d1, d2)) and (t1 is None or t1 != t2):
-            return True
-    return not common_centre and any(b1 != b2 and p1 == p2
-                                     for (b1, p1), (b2, p2) in combinations(centres, 2))

@@ -47,7 +47,7 @@ import re
 from dataclasses import dataclass
 from itertools import combinations_with_replacement
 
-from .assembly import rotation_classes
+from .assembly import CONDITION_RANK, Assembly, is_weaker, rotation_classes
 from .patterns import axis_numbers, parse_key, structure_text
 
 __all__ = ["poc_class", "class_members", "class_multisets", "mixed_leg_sets", "leg_classes_text",
@@ -128,9 +128,6 @@ def mixed_leg_sets(records, keys, n, a, b):
     return sets, len(order)
 
 
-_RANK = {"general": 0, "normal": 1, "parallel": 2, "common": 1}
-
-
 @dataclass(frozen=True)
 class MixedAssembly:
     """``direction``: general, normal or parallel; ``centre``: general or common."""
@@ -157,14 +154,16 @@ def mixed_assembly_options(patterns):
         + (["parallel"] if any(classes) and max(classes) == 1 else [])
     centres = ["general"] + (["common"] if any(groups) and max(groups) == 1 else [])
     options = [MixedAssembly(d, c) for d in directions for c in centres]
-    return sorted(options, key=lambda a: _RANK[a.direction] + _RANK[a.centre])
+    return sorted(options, key=lambda a: CONDITION_RANK[a.direction] + CONDITION_RANK[a.centre])
 
 
 def is_weaker_mixed(a: MixedAssembly, b: MixedAssembly) -> bool:
-    """Whether ``a`` asks strictly less than ``b``."""
-    pairs = ((a.direction, b.direction), (a.centre, b.centre))
-    return a != b and all(x == y or x == "general" or (x, y) == ("normal", "parallel")
-                          for x, y in pairs)
+    """Whether ``a`` asks strictly less than ``b`` (:func:`~gapoc.synth.assembly.is_weaker`
+    on their one direction condition and one centre condition)."""
+    def as_assembly(m):
+        return Assembly(((0, m.direction),), ((0, m.centre),))
+
+    return is_weaker(as_assembly(a), as_assembly(b))
 
 
 def _leg_conditions(pattern, assembly):

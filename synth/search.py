@@ -50,9 +50,8 @@ from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
 
-__all__ = ["synthesize", "SynthesisResult", "mechanism_numbers", "float_screen_numbers",
-           "evaluate_assemblies",
-           "verify_candidate", "CSV_FIELDS"]
+__all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
+           "float_screen_numbers", "evaluate_assemblies", "verify_candidate", "CSV_FIELDS"]
 
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
               "assembly", "assembly_symbols", "platform_poc", "type", "dof", "xi",
@@ -320,6 +319,15 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
                                  "mixed_accepted": len(accepted)}
 
 
+def branch_candidates(library, a, b):
+    """Kept branch keys that can contain aTbR: at least ``a`` translations and ``b``
+    rotations, and dim < 6 unless the target is 6-dimensional (a 6-dimensional
+    branch constrains nothing)."""
+    return [k for k in library.kept
+            if library.records[k].translations >= a and library.records[k].rotations >= b
+            and (library.records[k].dim < 6 or a + b == 6)]
+
+
 def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = False,
                allow_redundant: bool = False, allow_idle: bool = False, mixed: bool = False,
                jobs: int = 1, backend: str = "loky", scheduler=None, progress: bool = False,
@@ -354,9 +362,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                             jobs=jobs, backend=backend,
                             scheduler=scheduler, progress=progress, cache=cache)
     seconds = {"library": lap()}
-    candidates = [k for k in library.kept
-                  if library.records[k].translations >= a and library.records[k].rotations >= b
-                  and (library.records[k].dim < 6 or a + b == 6)]
+    candidates = branch_candidates(library, a, b)
     tasks = [(k, a, b, n, allow_idle, library.records[k].numbers) for k in candidates]
     chunks = chunked(tasks, 16)
     evaluated = run_tasks(_evaluate_chunk, chunks, jobs=jobs, backend=backend,

@@ -24,7 +24,7 @@ from gapoc.synth.library import build_library
 from gapoc.synth.mixed import (MixedAssembly, class_members, is_weaker_mixed,
                                mixed_assembly_options, mixed_leg_sets, mixed_structure, poc_class)
 from gapoc.synth.patterns import parse_key
-from gapoc.synth.search import mechanism_numbers
+from gapoc.synth.search import branch_candidates, mechanism_numbers
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
@@ -47,10 +47,6 @@ def _library(options):
     return build_library(options["max_joints"], jobs=2)
 
 
-def _candidates(library, a, b):
-    """The branch keys the synthesis combines for target aTbR (as gapoc.synth.search)."""
-    return [k for k in library.kept if library.records[k].translations >= a
-            and library.records[k].rotations >= b and (library.records[k].dim < 6 or a + b == 6)]
 
 
 def test_mixed_rows_exist_and_are_verified(mixed_run):
@@ -95,7 +91,7 @@ def test_legs_represent_their_classes(mixed_run):
     library = _library(RUNS[target])
     records = library.records
     a, b = int(target[0]), int(target[2])
-    members = class_members(records, _candidates(library, a, b))
+    members = class_members(records, branch_candidates(library, a, b))
     checked = 0
     for row in _mixed_rows(result):
         keys, option = row["_key"], _row_option(row)
