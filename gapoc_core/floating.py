@@ -115,22 +115,37 @@ class FloatSubspace:
             return True
         return bool(np.all(np.abs(self.basis @ (v / norm)) < RANK_TOLERANCE))
 
-    def project(self, indices) -> "FloatSubspace":
-        indices = list(indices)
-        part = self.basis[:, indices]
-        if part.shape[0] == 0:
-            return FloatSubspace.zero(len(indices))
-        _, s, vt = np.linalg.svd(part, full_matrices=False)
-        return FloatSubspace(vt[: int(np.sum(s > RANK_TOLERANCE))], len(indices))
+    def split(self, indices):
+        """``(project(indices), zero_on(indices))`` from one rank decision.
 
-    def zero_on(self, indices) -> "FloatSubspace":
+        One SVD of the ``indices`` part decides its rank r; the projection
+        has dimension r and the subspace of vectors vanishing there has
+        dimension ``dim − r`` exactly, so the two can never disagree (the
+        POC read-out takes rotations and translations from this one split).
+
+        >>> s = FloatSubspace.span([(1, 0, 0, 0), (0, 1, 1e-12, 0), (0, 0, 0, 1)])
+        >>> [part.dim for part in s.split((0, 1))]
+        [2, 1]
+        """
         indices = list(indices)
         others = [i for i in range(self.ambient) if i not in indices]
-        conditions = np.zeros((len(indices), self.ambient))
-        for row, i in enumerate(indices):
-            conditions[row, i] = 1.0
-        allowed = FloatSubspace(conditions, self.ambient).complement()
-        return self.meet(allowed).project(others)
+        if self.dim == 0:
+            return FloatSubspace.zero(len(indices)), FloatSubspace.zero(len(others))
+        u, s, vt = np.linalg.svd(self.basis[:, indices], full_matrices=True)
+        rank = int(np.sum(s > RANK_TOLERANCE))
+        projection = FloatSubspace(vt[:rank], len(indices))
+        # the combinations of the basis whose ``indices`` part is dropped as zero:
+        # orthonormal already (u is orthogonal, the basis orthonormal), kept whole
+        rest = (u[:, rank:].T @ self.basis)[:, others]
+        if rest.shape[0]:
+            rest = np.linalg.qr(rest.T)[0].T
+        return projection, FloatSubspace(rest.reshape(-1, len(others)), len(others))
+
+    def project(self, indices) -> "FloatSubspace":
+        return self.split(indices)[0]
+
+    def zero_on(self, indices) -> "FloatSubspace":
+        return self.split(indices)[1]
 
     def vectors(self):
         return [tuple(row) for row in self.basis]

@@ -17,10 +17,12 @@ Examples
 
 from __future__ import annotations
 
+import re
 from dataclasses import asdict, dataclass
 from itertools import combinations
 
-__all__ = ["POC", "read_poc", "motion_type", "ROTATIONAL_KINDS"]
+__all__ = ["POC", "read_poc", "motion_type", "ROTATIONAL_KINDS", "InconsistentRecordError",
+           "record_problems", "check_record"]
 
 ROTATIONAL_KINDS = ("R", "H")
 _ROTATION = (0, 1, 2)
@@ -43,6 +45,80 @@ class POC:
         out = asdict(self)
         out["poc"] = out.pop("text")
         return out
+
+
+class InconsistentRecordError(RuntimeError):
+    """A POC record whose parts disagree: a bug in gapoc, never a user's mistake."""
+
+
+_PIECE = re.compile(r"^(t|r)\^(\d+)(\(.*\))?$")
+
+
+def _shown_counts(text):
+    """``(t, derived, r)`` as the Yang text shows them, or None if it cannot be read."""
+    if not (text.startswith("[") and text.endswith("]")) or "; " not in text:
+        return None
+    left, right = text[1:-1].rsplit("; ", 1)
+    shown = {"t": 0, "derived": 0, "r": 0}
+    for piece in left.split(" ∪ ") + [right]:
+        match = _PIECE.match(piece)
+        if match is None:
+            return None
+        kind = "derived" if match.group(3) == "(derived)" else match.group(1)
+        shown[kind] += int(match.group(2))
+    return shown["t"], shown["derived"], shown["r"]
+
+
+def record_problems(record) -> list:
+    """What is wrong with a POC record (a :class:`POC` or its ``as_dict``); empty if nothing.
+
+    The laws of SPEC §1: ``dim = translations + rotations``, ``derived =
+    translation_span − translations`` with ``0 ≤ derived ≤ rotations``, every
+    count within 0..3, the type ``aTbR`` and the Yang text naming the same
+    counts.
+
+    >>> record_problems({"dim": 3, "rotations": 1, "translations": 3, "translation_span": 3,
+    ...                  "derived": 0, "type": "3T1R", "poc": "[t^3; r^1]"})
+    ['dim 3 is not translations 3 + rotations 1']
+    """
+    if isinstance(record, POC):
+        record = record.as_dict()
+    dim, r, t = record["dim"], record["rotations"], record["translations"]
+    span, derived = record["translation_span"], record["derived"]
+    problems = []
+    if dim != t + r:
+        problems.append(f"dim {dim} is not translations {t} + rotations {r}")
+    if not (0 <= r <= 3 and 0 <= t <= 3 and 0 <= span <= 3):
+        problems.append(f"a count outside 0..3 (t {t}, r {r}, span {span})")
+    if derived != span - t or not 0 <= derived <= r:
+        problems.append(f"derived {derived} is not translation_span {span} − translations {t} "
+                        f"within 0..rotations {r}")
+    if record["type"] != motion_type(t, r):
+        problems.append(f"type {record['type']} is not {motion_type(t, r)}")
+    shown = _shown_counts(record["poc"])
+    if shown is None:
+        problems.append(f"notation {record['poc']!r} cannot be read")
+    elif shown != (t, derived, r):
+        problems.append(f"notation {record['poc']!r} does not show t^{t}, "
+                        f"{derived} derived, r^{r}")
+    return problems
+
+
+def check_record(record) -> None:
+    """Raise :class:`InconsistentRecordError` when the record's parts disagree.
+
+    Every POC the analyser emits passes through here, so a record read from
+    two different rank decisions cannot leave gapoc.
+
+    >>> check_record({"dim": 3, "rotations": 2, "translations": 2, "translation_span": 2,
+    ...               "derived": 0, "type": "2T2R", "poc": "[t^2; r^2]"})
+    Traceback (most recent call last):
+    ...
+    gapoc.poc.InconsistentRecordError: inconsistent POC record: dim 3 is not translations 2 + rotations 2
+    """
+    problems = record_problems(record)
+    if problems:
+        raise InconsistentRecordError("inconsistent POC record: " + "; ".join(problems))
 
 
 def motion_type(translations: int, rotations: int) -> str:
@@ -108,9 +184,11 @@ def read_poc(space, names=()) -> POC:
     subspace exactly.
     """
     names = list(names)
-    rotation_space = space.project(_ROTATION)
+    # one rank decision splits the space: r rotations, dim − r pure translations
+    split = getattr(space, "split", None)
+    rotation_space, translation_space = split(_ROTATION) if split else \
+        (space.project(_ROTATION), space.zero_on(_ROTATION))
     velocity_space = space.project(_TRANSLATION)
-    translation_space = space.zero_on(_ROTATION)
     rotations = rotation_space.dim
     translations = translation_space.dim
     span = velocity_space.dim
@@ -129,5 +207,7 @@ def read_poc(space, names=()) -> POC:
     if derived:
         pieces.append(f"t^{derived}(derived)")
     text = f"[{' ∪ '.join(pieces)}; {r_part}]"
-    return POC(space.dim, rotations, translations, span, derived,
-               motion_type(translations, rotations), text)
+    poc = POC(space.dim, rotations, translations, span, derived,
+              motion_type(translations, rotations), text)
+    check_record(poc)
+    return poc
