@@ -1,6 +1,6 @@
 """Shared fixtures: the example mechanism files, their expected table, frame changes.
 
-The examples live in ``/work/shared/examples`` beside the project; a vendored
+The examples live in ``../shared/examples`` beside the checkout; a vendored
 copy in ``tests/data/examples`` is used when the shared folder is absent, so
 the suite runs from a plain checkout.  The fixtures check themselves: the
 README table must list exactly the JSON files of the folder.

@@ -16,11 +16,10 @@ The test files import this module by name (``tests/`` is put on
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
-
-SYNTHESIZE = Path("/work/venv/bin/synthesize")
 
 _STATE = {}
 
@@ -32,10 +31,12 @@ def _cache_dir(tmp_path_factory) -> Path:
 
 
 def synthesize_command() -> list:
-    """The ``synthesize`` console command (the venv's, else the one on PATH)."""
-    if SYNTHESIZE.is_file():
-        return [str(SYNTHESIZE)]
-    return ["synthesize"]
+    """The ``synthesize`` command through the running interpreter.
+
+    ``python -m gapoc.synth`` needs neither PATH nor a fixed path, so the
+    tests run the same on a fresh machine as in any virtual environment.
+    """
+    return [sys.executable, "-m", "gapoc.synth"]
 
 
 @pytest.fixture(scope="session")
