@@ -1,62 +1,48 @@
-"""The command line: ``gapoc analyze`` and ``synthesize``.
+"""The command line: ``gapoc analyze`` (and ``gapoc synthesize``), a thin layer over :mod:`gapoc.api`.
 
 Every error a user can cause is printed as one line on standard error with
-exit status 2; no traceback, nothing half-written.
+exit status 2; no traceback, nothing half-written.  Library errors name the
+parameter (``reference_point``); :func:`flag_message` gives the flag instead.
 """
 
 from __future__ import annotations
 
 import json
-import os
+import re
 import sys
+from typing import Mapping
 
 import click
 
-from .errors import GapocError, MechanismError
+from .errors import GapocError
 
-__all__ = ["main", "resolve_mechanism", "parse_point"]
+__all__ = ["main", "flag_message"]
+
+_ANALYZE_FLAGS = {"reference_point": "--reference-point"}
 
 
-def parse_point(text: str):
-    """``"x,y,z"`` as three exact rationals.
+def flag_message(error: Exception, flags: Mapping[str, str]) -> str:
+    """The message of a library error with parameter names replaced by their flags.
 
-    >>> parse_point("1, 2/3, -0.5")
-    (Fraction(1, 1), Fraction(2, 3), Fraction(-1, 2))
+    A name is replaced where it is the subject of the message (``name must``,
+    ``name:``, ``name =``, ``name is``), never inside ordinary words.
+
+    >>> flag_message(ValueError("max_joints must be between 1 and 6, got 9"),
+    ...              {"max_joints": "--max-joints"})
+    '--max-joints must be between 1 and 6, got 9'
+    >>> flag_message(ValueError("branches: 1 is too few; two branches at least"),
+    ...              {"branches": "--branches"})
+    '--branches: 1 is too few; two branches at least'
     """
-    from .exact import rational
-
-    parts = [p.strip() for p in text.split(",")]
-    if len(parts) != 3:
-        raise MechanismError(f"--reference-point: expected three numbers x,y,z, got {text!r}")
-    try:
-        return tuple(rational(p) for p in parts)
-    except ValueError as error:
-        raise MechanismError(f"--reference-point: {error}") from None
+    text = str(error)
+    for name, flag in flags.items():
+        text = re.sub(rf"(?<![\w-]){re.escape(name)}(?=( must|:| =| is ))", flag, text)
+    return text
 
 
-def resolve_mechanism(spec: str):
-    """A mechanism from a file path, a catalogue name, or a structure notation."""
-    from .mechanism_file import load_mechanism
-
-    if os.path.exists(spec):
-        return load_mechanism(spec)
-    from gapoc import catalogue
-
-    if catalogue.find(spec) is not None:
-        return catalogue.load_named(spec)
-    from . import notation
-
-    if notation.looks_like_notation(spec):
-        return notation.build_mechanism(spec)
-    if spec.endswith(".json"):
-        raise MechanismError(f"cannot read mechanism file {spec}: no such file")
-    known = ", ".join(catalogue.names())
-    raise MechanismError(f"{spec!r} is not a mechanism file, a known mechanism name ({known}) "
-                         f"or a structure notation such as 'R∥R∥R' or '3-{{-R⊥P-S-}}[1⊥d]'")
-
-
-def _fail(error: Exception):
-    click.echo(f"error: {error}", err=True)
+def fail(error: Exception, flags: Mapping[str, str] = _ANALYZE_FLAGS):
+    """Print ``error: <message>`` on standard error and exit with status 2."""
+    click.echo(f"error: {flag_message(error, flags)}", err=True)
     sys.exit(2)
 
 
@@ -79,22 +65,20 @@ def analyze(mechanism, as_json, derive, reference_point):
     MECHANISM is a gapoc.mechanism/1 file, a catalogue name (delta, 3-RPS, ...)
     or a structure notation ('R∥R∥R', '3-{-R⊥P-S-}[1⊥d]').
     """
-    from .analysis import analyze as run_analysis
-    from .report import format_report, report_json
+    from . import api
 
     try:
-        point = parse_point(reference_point) if reference_point else None
-        model = resolve_mechanism(mechanism)
-        report = run_analysis(model, point)
+        model = api.load(mechanism)
+        report = api.analyze(model, reference_point=reference_point)
         text = None
         if derive:
-            from .derive import derive as run_derivation, format_derivation
+            from .derive import format_derivation
 
-            text = format_derivation(run_derivation(model, point))
+            text = format_derivation(api.derive(model, reference_point=reference_point))
     except GapocError as error:
-        _fail(error)
+        fail(error)
     if as_json:
-        payload = report_json(report)
+        payload = report.to_dict()
         if text is not None:
             payload["derivation"] = text
         click.echo(json.dumps(payload, ensure_ascii=False, indent=1))
@@ -102,7 +86,7 @@ def analyze(mechanism, as_json, derive, reference_point):
     if text is not None:
         click.echo(text)
         click.echo("")
-    click.echo(format_report(report))
+    click.echo(report.text())
 
 
 @main.command(name="synthesize", context_settings={"ignore_unknown_options": True,

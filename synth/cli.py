@@ -1,19 +1,24 @@
-"""The ``synthesize`` command."""
+"""The ``synthesize`` command: a thin layer over :func:`gapoc.synth.api.synthesize`."""
 
 from __future__ import annotations
 
+import os
 import sys
 
 import click
 
+from gapoc.cli import fail
 from gapoc.errors import GapocError
 
 __all__ = ["synthesize"]
 
+#: library parameter -> command-line flag, for error messages
+FLAGS = {"max_joints": "--max-joints", "branches": "--branches", "jobs": "--jobs",
+         "joint_types": "--joints", "scheduler": "--scheduler", "backend": "--backend",
+         "target": "--target", "max_perpendicular": "--max-perpendicular"}
 
-def _targets(targets, targets_file):
-    from .targets import parse_target, target_name
 
+def _target_texts(targets, targets_file) -> list:
     texts = list(targets)
     if targets_file:
         try:
@@ -27,12 +32,7 @@ def _targets(targets, targets_file):
                 from None
     if not texts:
         raise GapocError("give at least one --target (e.g. --target 3T0R) or --targets-file")
-    seen = []
-    for text in texts:
-        name = target_name(*parse_target(text))
-        if name not in seen:
-            seen.append(name)
-    return seen
+    return texts
 
 
 @click.command(context_settings={"help_option_names": ["-h", "--help"]})
@@ -67,31 +67,24 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
                allow_redundant, allow_idle, mixed, keep_rejected, jobs, backend, scheduler, no_cache,
                quiet):
     """Which mechanisms have this motion?  Writes OUT/catalogue.csv and OUT/mechanisms/."""
-    from .output import summary_table, write_outputs
-    from .search import synthesize as run
+    from .api import synthesize as run
 
     progress = sys.stderr.isatty() and not quiet
     if jobs is None:
-        import os
-
         jobs = os.cpu_count() or 1
     try:
-        names = _targets(targets, targets_file)
+        texts = _target_texts(targets, targets_file)
         if backend == "dask" and not scheduler:
             raise GapocError("--backend dask needs --scheduler ADDRESS")
-        results = []
-        for name in names:
-            results.append(run(name, branches=branches, max_joints=max_joints,
-                               helical=with_helical, allow_redundant=allow_redundant,
-                               allow_idle=allow_idle, mixed=mixed, jobs=jobs, backend=backend,
-                               joint_types=tuple(j.strip() for j in joint_types.split(",")
-                                                 if j.strip()),
-                               scheduler=scheduler, progress=progress, cache=not no_cache))
-        write_outputs(results, out_dir, keep_rejected=keep_rejected)
+        catalogue = run(texts, branches=branches, max_joints=max_joints, helical=with_helical,
+                        allow_redundant=allow_redundant, allow_idle=allow_idle, mixed=mixed,
+                        jobs=jobs, backend=backend, scheduler=scheduler, progress=progress,
+                        cache=not no_cache,
+                        joint_types=tuple(j.strip() for j in joint_types.split(",")
+                                          if j.strip()))
+        catalogue.write(out_dir, keep_rejected=keep_rejected)
     except GapocError as error:
-        click.echo(f"error: {error}", err=True)
-        sys.exit(2)
+        fail(error, FLAGS)
     if not quiet:
-        for result in results:
-            click.echo(summary_table(result))
+        click.echo(catalogue.summary())
         click.echo(f"wrote {out_dir}/catalogue.csv and {out_dir}/mechanisms/")
