@@ -1,0 +1,520 @@
+"""Generic instances of structures: exact rational geometry, checked exactly.
+
+:func:`build_mechanism` draws the directions and points of a
+:class:`~gapoc.structure.Structure` and keeps a draw only when no relation
+holds that was not stated (:func:`_accidental`, the one genericity check of
+the notation); relations the stated ones force are accepted and named in the
+mechanism's ``notes``.  The module docstring of :mod:`gapoc.notation` says
+what "generic" covers.
+
+Examples
+--------
+>>> m = build_mechanism("R-R; 1⊥2", seed=2)
+>>> a, b = (j.axis for j in m.branches[0].joints)
+>>> sum(x * y for x, y in zip(a, b))
+Fraction(0, 1)
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import replace
+from fractions import Fraction
+from itertools import combinations
+
+from .errors import NotationError
+from .exact import null_space, primitive
+from .mechanism import Branch, Joint, Mechanism
+from .notation_parser import parse_structure
+from .notation_printer import format_structure
+from .structure import JOINT_AXES, Conflict, Structure, joint_name, plan_structure
+
+__all__ = ["build_mechanism"]
+
+#: draws of the whole geometry before giving up on a generic instance
+_ATTEMPTS = 60
+#: draws of one direction before keeping one that has an accidental relation
+_LOCAL_TRIES = 12
+#: draws that must all show a direction relation before it is taken as implied
+_EVIDENCE = 4
+#: direction orders tried at most, draws per order, and orders compared when
+#: some relations are forced
+_ORDERS = 8
+_DRAWS_PER_ORDER = 10
+_ORDERS_WHEN_FORCED = 3
+_DIRECTION_BOUND = 5
+_POSITION_BOUND = 9
+
+
+
+def _random_vector(basis, rng, bound):
+    """A non-zero random integer combination of ``basis``, as primitive integers."""
+    while True:
+        coefficients = [rng.randint(-bound, bound) for _ in basis]
+        v = tuple(sum((c * b[i] for c, b in zip(coefficients, basis)), Fraction(0))
+                  for i in range(len(basis[0])))
+        if any(v):
+            return primitive(v)
+
+
+_IDENTITY = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+
+
+# integer vector helpers: every drawn direction and point is integral
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _det(a, b, c):
+    return _dot(a, _cross(b, c))
+
+
+def _direction_entities(plan):
+    """Direction-bearing entities to verify: real groups and Pa cranks, with their ⊥ sets."""
+    resolved = plan.resolved
+    neighbours = {r: set() for r in resolved.groups}
+    for pair in resolved.perpendicular:
+        a, b = tuple(pair)
+        neighbours[a].add(b)
+        neighbours[b].add(a)
+    cranks = []
+    for b, pattern in enumerate(plan.structure.branches):
+        axis = 0
+        for j, letter in enumerate(pattern.joints):
+            axis += JOINT_AXES[letter]
+            if letter == "Pa":
+                key = ("crank", b, j)
+                pivot = resolved.direction[("a", b, axis)]
+                neighbours[key] = {pivot}
+                cranks.append((key, pivot))
+    return neighbours, cranks
+
+
+def _fits(key, vector, drawn, neighbours, virtual):
+    """Does ``vector`` for ``key`` have no accidental relation with the directions drawn?"""
+    if key in virtual:
+        return True
+    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
+    for k, v in others:
+        if not any(_cross(vector, v)):
+            return False
+        if _dot(vector, v) == 0 and k not in neighbours[key] and key not in neighbours[k]:
+            return False
+    for (k1, v1), (k2, v2) in combinations(others, 2):
+        if _det(vector, v1, v2) == 0 and not (neighbours[key] & neighbours[k1] & neighbours[k2]):
+            return False
+    return True
+
+
+def _direction_order(plan, rng=None):
+    """The order to draw parallel groups in: maximum-cardinality search.
+
+    Next is the group with the most ⊥ neighbours drawn already; among those,
+    groups of axes before named directions (a named direction is only a
+    carrier of conditions, best fitted to the axes), then the most ⊥
+    neighbours in all, then the least key.  With ``rng`` every tie after the
+    first rule is broken at random instead.  Drawing a group right after
+    what it must be ⊥ to keeps the instance as general as the relations
+    allow: in ``3-{-R⊥P-S-}[1⊥d]`` d comes second and the other R axes stay
+    free in its normal plane.
+    """
+    neighbours, _ = _direction_entities(plan)
+    roots = sorted(plan.resolved.groups)
+    rank = {r: i for i, r in enumerate(roots)}
+    if rng is not None:
+        tie = {r: rng.random() for r in roots}
+
+        def priority(r):
+            return (drawn[r], tie[r])
+    else:
+        def priority(r):
+            return (drawn[r], r not in plan.virtual, len(neighbours[r]), -rank[r])
+    drawn = {r: 0 for r in roots}
+    order, remaining = [], set(roots)
+    while remaining:
+        pick = max(remaining, key=priority)
+        remaining.discard(pick)
+        order.append(pick)
+        for n in neighbours[pick]:
+            if n in drawn:
+                drawn[n] += 1
+    return tuple(order)
+
+
+def _draw_directions(plan, order, rng):
+    neighbours, cranks = _direction_entities(plan)
+    drawn = {}
+    for root in order:
+        rows = [drawn[n] for n in neighbours[root] if n in drawn]
+        basis = null_space(rows, 3) if rows else _IDENTITY
+        if not basis:
+            return None, None, ("the perpendicular relations cannot all hold in space "
+                                f"(nothing is left for {plan.name(root)})")
+        candidate = None
+        for _ in range(_LOCAL_TRIES):
+            candidate = _random_vector(basis, rng, _DIRECTION_BOUND)
+            if _fits(root, candidate, drawn, neighbours, plan.virtual):
+                break
+        drawn[root] = candidate
+    crank_vectors = {}
+    for key, pivot in cranks:
+        basis = null_space([drawn[pivot]], 3)
+        candidate = None
+        for _ in range(_LOCAL_TRIES):
+            candidate = _random_vector(basis, rng, _DIRECTION_BOUND)
+            if _fits(key, candidate, {**drawn, **crank_vectors}, neighbours, plan.virtual):
+                break
+        crank_vectors[key] = candidate
+    return drawn, crank_vectors, None
+
+
+def _point_entities(plan):
+    """Common points and S centres: ``[(line roots, S joints (b, j))]``.
+
+    A common point has two or more lines, or S centres placed there by an
+    ``@`` condition; every other S centre is a point of its own.
+    """
+    resolved = plan.resolved
+    entities = [[set(point), []] for point in resolved.points if len(point) >= 2]
+    for line_keys, s_joints in plan.s_points:
+        roots = {resolved.line[k] for k in line_keys}
+        entity = next((e for e in entities if roots & e[0]), None)
+        if entity is None:
+            entities.append([roots, list(s_joints)])
+        else:
+            entity[0] |= roots
+            entity[1] += list(s_joints)
+    placed = {s for _, joints in entities for s in joints}
+    for b, pattern in enumerate(plan.structure.branches):
+        for j, letter in enumerate(pattern.joints):
+            if letter == "S" and (b, j) not in placed:
+                entities.append([set(), [(b, j)]])
+    return [(frozenset(lines), tuple(joints)) for lines, joints in entities]
+
+
+def _draw_positions(plan, directions, rng):
+    """Exact points: a random solution of the linear incidence conditions."""
+    resolved = plan.resolved
+    lines = sorted(resolved.lines)
+    entities = _point_entities(plan)
+    column = {root: 3 * i for i, root in enumerate(lines)}
+    offset = 3 * len(lines)
+    ncols = offset + 3 * len(entities)
+    rows = []
+    for e, (point, _) in enumerate(entities):
+        for root in sorted(point):
+            d = directions[resolved.direction[root]]
+            # (P − B) × d = 0, one row per component
+            for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+                row = [Fraction(0)] * ncols
+                # component i of x × d is x_j d_k − x_k d_j
+                for var, sign in ((offset + 3 * e, 1), (column[root], -1)):
+                    row[var + j] += sign * d[k]
+                    row[var + k] -= sign * d[j]
+                rows.append(row)
+    basis = null_space(rows, ncols) if rows else tuple(
+        tuple(Fraction(int(i == c)) for i in range(ncols)) for c in range(ncols))
+    values = [Fraction(0)] * ncols
+    for vector in basis:
+        c = rng.randint(-_POSITION_BOUND, _POSITION_BOUND)
+        if c:
+            values = [x + c * y for x, y in zip(values, vector)]
+
+    def point(start):
+        return tuple(values[start:start + 3])
+
+    points = [point(offset + 3 * e) for e in range(len(entities))]
+    # a line through a common point is based there: the same line, simpler numbers
+    bases = {root: next((points[e] for e, (through, _) in enumerate(entities) if root in through),
+                        point(column[root])) for root in lines}
+    used = [x for p in list(bases.values()) + points for x in p]
+    # one homothety about the origin makes every coordinate a small integer
+    denominator = math.lcm(*(x.denominator for x in used)) if used else 1
+    common = math.gcd(*(int(x * denominator) for x in used)) if used else 1
+    factor = Fraction(denominator, common or 1)
+
+    def integral(p):
+        return tuple(int(x * factor) for x in p)
+
+    return ({root: integral(p) for root, p in bases.items()}, entities,
+            [integral(p) for p in points])
+
+
+def _accidental(plan, directions, cranks, bases, entities, points):
+    """Every relation that holds in the drawn geometry but was not stated.
+
+    Returns ``{key: (level, message)}``; ``level`` is ``"direction"`` for
+    relations among directions alone (parallel, perpendicular, coplanar),
+    ``"position"`` for the others.
+    """
+    resolved, name = plan.resolved, plan.name
+    neighbours, _ = _direction_entities(plan)
+    found = {}
+
+    def note(level, key, message):
+        found.setdefault(key, (level, message))
+
+    vectors = [(r, directions[r]) for r in sorted(resolved.groups) if r not in plan.virtual]
+    vectors += sorted(cranks.items())
+    for (k1, v1), (k2, v2) in combinations(vectors, 2):
+        if not any(_cross(v1, v2)):
+            note("direction", ("∥", k1, k2), f"{name(k1)} ∥ {name(k2)}")
+            continue
+        stated = k2 in neighbours[k1] or k1 in neighbours[k2]
+        if (_dot(v1, v2) == 0) != stated:
+            note("direction", ("⊥", k1, k2), f"{name(k1)} ⊥ {name(k2)}")
+    # a named direction no axis follows (every axis ⊥ it) must still be a direction of
+    # its own: parallel to another named direction or to an axis group it would state more
+    for r in sorted(plan.virtual):
+        for k, v in [(g, directions[g]) for g in sorted(resolved.groups) if g != r]:
+            if not any(_cross(directions[r], v)) and ("∥", k, r) not in found:
+                note("direction", ("∥named", r, k), f"{name(r)} ∥ {name(k)}")
+    for (k1, v1), (k2, v2), (k3, v3) in combinations(vectors, 3):
+        if _det(v1, v2, v3) == 0 and not (neighbours[k1] & neighbours[k2] & neighbours[k3]):
+            note("direction", ("coplanar", k1, k2, k3),
+                 f"the directions of {name(k1)}, {name(k2)} and {name(k3)} are coplanar")
+    lines = sorted(resolved.lines)
+    meets = [point for point, _ in entities]
+    for l1, l2 in combinations(lines, 2):
+        d1, d2 = directions[resolved.direction[l1]], directions[resolved.direction[l2]]
+        gap = _sub(bases[l2], bases[l1])
+        if not any(_cross(d1, d2)):
+            if not any(_cross(gap, d1)):
+                note("position", ("coaxial", l1, l2), f"{name(l1)} and {name(l2)} are coaxial")
+        elif _dot(gap, _cross(d1, d2)) == 0 and not any(l1 in p and l2 in p for p in meets):
+            note("position", ("meet", l1, l2), f"{name(l1)} and {name(l2)} intersect")
+
+    def label(e):
+        point, s_joints = entities[e]
+        if s_joints and not point:
+            return "the centre of " + ", ".join(joint_name(plan.structure, *s)
+                                                for s in s_joints)
+        return "the common point of " + ", ".join(
+            [name(k) for k in sorted(point)] + [joint_name(plan.structure, *s) for s in s_joints])
+
+    for e1, e2 in combinations(range(len(entities)), 2):
+        if points[e1] == points[e2]:
+            note("position", ("same", e1, e2), f"{label(e1)} and {label(e2)} are the same point")
+    for e, (point, _) in enumerate(entities):
+        for root in lines:
+            d = directions[resolved.direction[root]]
+            if root not in point and not any(_cross(_sub(points[e], bases[root]), d)):
+                note("position", ("through", root, e), f"{name(root)} passes through {label(e)}")
+    for e1, e2, e3 in combinations(range(len(entities)), 3):
+        if not any(_cross(_sub(points[e2], points[e1]), _sub(points[e3], points[e1]))):
+            sets = [entities[e][0] for e in (e1, e2, e3)]
+            if not (sets[0] & sets[1] & sets[2]):
+                note("position", ("collinear", e1, e2, e3),
+                     f"{label(e1)}, {label(e2)} and {label(e3)} are collinear")
+    return found
+
+
+def _mechanism(plan, directions, cranks, bases, entities, points, pitches, name):
+    resolved, structure = plan.resolved, plan.structure
+    parallel = structure.is_parallel
+
+    def exact(v):
+        return tuple(Fraction(x) for x in v)
+
+    def line_point(key):
+        root = resolved.line[key]
+        for e, (point, _) in enumerate(entities):
+            if root in point:
+                return exact(points[e])
+        return exact(bases[root])
+
+    def direction(key):
+        return exact(directions[resolved.direction[key]])
+
+    s_centres = {s: exact(points[e]) for e, (_, s_joints) in enumerate(entities)
+                 for s in s_joints}
+    branches = []
+    for b, pattern in enumerate(structure.branches):
+        joints, axis = [], 1
+        for j, letter in enumerate(pattern.joints):
+            key = ("a", b, axis)
+            label = joint_name(structure, b, j)
+            if letter in ("R", "C"):
+                joint = Joint(letter, label, axis=direction(key), point=line_point(key))
+            elif letter == "H":
+                joint = Joint("H", label, axis=direction(key), point=line_point(key),
+                              pitch=pitches[(b, j)])
+            elif letter == "P":
+                joint = Joint("P", label, axis=direction(key))
+            elif letter == "Pa":
+                joint = Joint("Pa", label, axis=direction(key),
+                              crank=exact(cranks[("crank", b, j)]))
+            elif letter == "U":
+                second = ("a", b, axis + 1)
+                both = {resolved.line[key], resolved.line[second]}
+                centre = next(points[e] for e, (point, _) in enumerate(entities)
+                              if both <= point)
+                joint = Joint("U", label, axes=(direction(key), direction(second)),
+                              point=exact(centre))
+            else:
+                joint = Joint("S", label, point=s_centres[(b, j)])
+            joints.append(joint)
+            axis += JOINT_AXES[letter]
+        branches.append(Branch(f"leg {b + 1}" if parallel else "chain", tuple(joints)))
+    return Mechanism(name, tuple(branches))
+
+
+def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None) -> Mechanism:
+    """A generic instance of a structure, with exact rational geometry.
+
+    Directions and points are small integers drawn from
+    ``random.Random(seed)``: parallel groups share one direction, a
+    direction that must be ⊥ others is drawn in their orthogonal complement,
+    common points and coaxial lines come from an exact solution of the
+    incidence conditions.  The instance is then checked exactly for any
+    relation that was not asked for (see the module docstring) and drawn
+    again if it has one; direction relations the stated ones force are
+    accepted and listed in ``notes``.  ``reference_point`` is left ``None``.
+
+    Parameters
+    ----------
+    text_or_structure : str or Structure
+    seed : int, optional
+        The same seed gives the same mechanism.
+    name : str, optional
+        The mechanism's name; by default the canonical structure text.
+
+    Raises
+    ------
+    NotationError
+        When the text cannot be read, or the relations cannot all hold in
+        space, or every draw has an unstated relation among positions (the
+        relations force it, or the builder cannot draw them: three lines
+        meeting pairwise at three different points, say).
+
+    Examples
+    --------
+    >>> m = build_mechanism("3-{-R-R-R-; concurrent(1,2,3)}[all@o]", seed=3)
+    >>> len({j.point for b in m.branches for j in b.joints})
+    1
+    >>> m = build_mechanism("U-P-U; 1∥5, 2∥4")
+    >>> u1, p, u2 = m.branches[0].joints
+    >>> u1.axes == (u2.axes[1], u2.axes[0]), [j.name for j in (u1, p, u2)]
+    (True, ['U1', 'P2', 'U3'])
+    """
+    if isinstance(text_or_structure, str):
+        structure = parse_structure(text_or_structure)
+    elif isinstance(text_or_structure, Structure):
+        structure = text_or_structure
+    else:
+        raise TypeError(f"build_mechanism expects notation text or a Structure, "
+                        f"got {type(text_or_structure).__name__}")
+    if not isinstance(seed, int) or isinstance(seed, bool):
+        raise TypeError(f"seed must be an integer, got {seed!r}")
+    if name is not None and not isinstance(name, str):
+        raise TypeError(f"name must be a string or None, got {name!r}")
+    try:
+        plan = plan_structure(structure)
+    except Conflict as conflict:
+        raise NotationError(f"contradictory relations: {conflict}") from None
+    text = format_structure(structure)
+    rng = random.Random(seed)
+    geometry, found, problems = _search(plan, rng)
+    if geometry is None:
+        worst = max(problems, key=problems.get)
+        if worst.startswith("the perpendicular relations"):
+            advice = "change the relations"
+        else:
+            advice = ("the stated relations may force it (then state it), or ask for lines the "
+                      "builder cannot draw (such as three lines meeting pairwise at three "
+                      "points)")
+        raise NotationError(f"cannot build a generic instance of {text!r}: in {problems[worst]} "
+                            f"of {_ATTEMPTS} draws {worst}; {advice}")
+    pitches = {(b, j): Fraction(rng.choice((-1, 1)) * rng.randint(1, 9), rng.randint(1, 4))
+               for b, pattern in enumerate(structure.branches)
+               for j, letter in enumerate(pattern.joints) if letter == "H"}
+    mechanism = _mechanism(plan, *geometry, pitches, text if name is None else name)
+    return replace(mechanism, notes=_implied_note(found))
+
+
+def _search(plan, rng):
+    """Draw until an instance has no unstated relation, or only forced ones.
+
+    Returns ``(geometry, implied relations, problems seen)``; ``geometry`` is
+    None when every draw had a relation that was not stated and not forced.
+    Draws use one direction order at a time (:func:`_direction_order`, then
+    randomised ones); when relations are forced, a few orders are compared
+    and the instance with the fewest implied relations is kept.
+    """
+    problems, best, draws = {}, None, 0
+    for k in range(_ORDERS):
+        order = _direction_order(plan, rng if k else None)
+        evidence = []
+        while draws < _ATTEMPTS and len(evidence) < _DRAWS_PER_ORDER:
+            draws += 1
+            directions, cranks, problem = _draw_directions(plan, order, rng)
+            if problem is not None:
+                # the perpendicular relations got stuck in this order: try another
+                problems[problem] = problems.get(problem, 0) + 1
+                break
+            bases, entities, points = _draw_positions(plan, directions, rng)
+            found = _accidental(plan, directions, cranks, bases, entities, points)
+            geometry = (directions, cranks, bases, entities, points)
+            if not found:
+                return geometry, {}, problems
+            evidence.append(found)
+            implied = _implied(evidence)
+            if implied and set(found) <= set(implied):
+                if best is None or _cost(found) < _cost(best[1]):
+                    best = (geometry, found)
+                break
+            for _, message in found.values():
+                problems[message] = problems.get(message, 0) + 1
+        if draws >= _ATTEMPTS or (best is not None and k + 1 >= _ORDERS_WHEN_FORCED
+                                  and not _cost(best[1])[0]):
+            break
+    if best is not None:
+        return best[0], best[1], problems
+    return None, None, problems
+
+
+def _cost(found):
+    """How special an instance with implied relations is: first the named directions
+    parallel to something (two names mean two directions: ``[1∥d, 2⊥d2]`` where d2 ∥ d
+    would also solve the relations), then the number of relations."""
+    return sum(1 for key in found if key[0] == "∥named"), len(found)
+
+
+def _implied_note(found):
+    """The mechanism's note on implied relations (coplanarity that a ∥ explains left out)."""
+    if not found:
+        return ()
+    parallel = {frozenset(key[1:]) for key in found if key[0] == "∥"}
+    shown = [found[key][1] for key in sorted(found, key=repr)
+             if not (key[0] == "coplanar" and
+                     any(frozenset(p) in parallel for p in combinations(key[1:], 2)))]
+    return ("relations implied by the structure, true in every instance: " +
+            "; ".join(shown),)
+
+
+def _implied(evidence):
+    """Direction relations found in every one of enough independent draws: forced ones.
+
+    A relation among directions that the stated ones do not force holds at a
+    random draw with small probability, so one that holds in every one of
+    :data:`_EVIDENCE` draws is taken as implied (the random-evaluation test
+    of a polynomial identity).  Relations involving positions are never
+    taken as implied: drawing directions before positions can itself force
+    them.
+    """
+    if len(evidence) < _EVIDENCE:
+        return ()
+    common = set(evidence[0])
+    for found in evidence[1:]:
+        common &= set(found)
+    return tuple(key for key in common if evidence[0][key][0] == "direction")
+
