@@ -1,7 +1,10 @@
 """Exact rational linear algebra on plain tuples of :class:`fractions.Fraction`.
 
 Every decision gapoc takes about rank, parallelism or intersection is taken
-here, from the pivots of an exact reduced row echelon form.
+here, from the pivots of an exact reduced row echelon form.  The elimination
+runs on Python ints (:mod:`gapoc.integer_linalg`: each rational row scaled
+to an integer row, fraction-free steps); Fractions appear only in the
+answers.
 
 Examples
 --------
@@ -19,6 +22,9 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from numbers import Rational
+
+from .integer_linalg import echelon, fraction_rows, integer_row
+from .integer_linalg import rank as _integer_rank
 
 __all__ = [
     "rational",
@@ -81,7 +87,24 @@ def rref(rows, ncols: int | None = None):
     """Reduced row echelon form of ``rows`` over the rationals.
 
     Returns ``(reduced_rows, pivot_columns)``; zero rows are dropped, so the
-    number of rows returned is the rank.
+    number of rows returned is the rank.  The rows are Fractions.  The work
+    is done on integers (:func:`gapoc.integer_linalg.echelon`); each entry
+    is divided by its row's pivot once, at the end.
+
+    >>> rref([(2, 4), (1, 3)])
+    (((Fraction(1, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(1, 1))), (0, 1))
+    """
+    matrix = [integer_row(row) for row in rows]
+    if ncols is None:
+        ncols = len(matrix[0]) if matrix else 0
+    reduced, pivots = echelon(matrix, ncols)
+    return fraction_rows(reduced, pivots), pivots
+
+
+def _rref_fraction(rows, ncols: int | None = None):
+    """The Gauss–Jordan elimination over Fractions that :func:`rref` replaces.
+
+    Kept as the reference the integer path is tested against.
     """
     matrix = [list(map(Fraction, row)) for row in rows]
     if ncols is None:
@@ -109,25 +132,32 @@ def rref(rows, ncols: int | None = None):
 
 def rank(rows) -> int:
     """The exact rank of a matrix given as rows."""
-    rows = list(rows)
-    if not rows:
+    matrix = [integer_row(row) for row in rows]
+    if not matrix:
         return 0
-    return len(rref(rows)[0])
+    return _integer_rank(matrix)
 
 
 def null_space(rows, ncols: int | None = None):
-    """A basis (tuple of row vectors) of ``{x : rows · x = 0}``."""
-    rows = list(rows)
+    """A basis (tuple of row vectors) of ``{x : rows · x = 0}``.
+
+    One vector per non-pivot column ``f`` of the RREF: 1 at ``f``, 0 at the
+    other free columns, Fractions.
+    """
+    matrix = [integer_row(row) for row in rows]
     if ncols is None:
-        ncols = len(rows[0])
-    reduced, pivots = rref(rows, ncols) if rows else ((), ())
-    free = [c for c in range(ncols) if c not in pivots]
+        ncols = len(matrix[0])
+    reduced, pivots = echelon(matrix, ncols)
+    pivot_set = set(pivots)
+    zero, one = Fraction(0), Fraction(1)
     basis = []
-    for f in free:
-        x = [Fraction(0)] * ncols
-        x[f] = Fraction(1)
+    for f in range(ncols):
+        if f in pivot_set:
+            continue
+        x = [zero] * ncols
+        x[f] = one
         for row, p in zip(reduced, pivots):
-            x[p] = -row[f]
+            x[p] = Fraction(-row[f], row[p])
         basis.append(tuple(x))
     return tuple(basis)
 

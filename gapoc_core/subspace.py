@@ -20,104 +20,144 @@ Examples
 
 from __future__ import annotations
 
-from fractions import Fraction
-
-from .exact import null_space, rref, vector
+from . import integer_linalg as _il
+from .exact import rational
 
 __all__ = ["Subspace"]
 
 
-class Subspace:
-    """A subspace of Q^n held as an exact reduced row echelon basis."""
+def _integer_vector(v, ambient: int) -> list[int]:
+    """``v`` as exact rationals (see :func:`gapoc.exact.rational`), scaled to integers."""
+    row = _il.integer_row(v, rational)
+    if len(row) != ambient:
+        raise ValueError(f"every vector must have {ambient} coordinates")
+    return row
 
-    __slots__ = ("ambient", "basis")
+
+class Subspace:
+    """A subspace of Q^n held as an exact reduced row echelon basis.
+
+    Internally the rows are kept as the primitive reduced echelon form of
+    :mod:`gapoc.integer_linalg` (each RREF row scaled to coprime integers),
+    so that no operation makes a Fraction; :attr:`basis` gives the RREF
+    over Q, as Fractions, on request.
+
+    >>> s = Subspace.span([(2, 4, 0), (0, 0, 3)])
+    >>> s.basis
+    ((Fraction(1, 1), Fraction(2, 1), Fraction(0, 1)), (Fraction(0, 1), Fraction(0, 1), Fraction(1, 1)))
+    >>> s == Subspace(s.basis, 3)
+    True
+    """
+
+    __slots__ = ("ambient", "_rows", "_pivots")
 
     def __init__(self, basis, ambient: int):
         """Trusted constructor: ``basis`` must already be in reduced form.
 
         Use :meth:`span` for anything else.
         """
-        self.basis = tuple(basis)
+        rows = tuple(tuple(_il.integer_row(b)) for b in basis)
+        self._rows, self._pivots = _il.echelon(rows, ambient) if rows else ((), ())
         self.ambient = ambient
+
+    @classmethod
+    def _from_echelon(cls, reduced, ambient: int) -> "Subspace":
+        """Trusted fast path: ``reduced`` is ``(rows, pivots)`` of :func:`gapoc.integer_linalg.echelon`."""
+        space = object.__new__(cls)
+        space._rows, space._pivots = reduced
+        space.ambient = ambient
+        return space
 
     @classmethod
     def span(cls, vectors, ambient: int | None = None) -> "Subspace":
         """The span of ``vectors`` (any iterable of rational vectors)."""
-        rows = [vector(v) for v in vectors]
+        rows = [_il.integer_row(v, rational) for v in vectors]
         if ambient is None:
             if not rows:
                 raise ValueError("the ambient dimension of an empty span must be given")
             ambient = len(rows[0])
         if any(len(r) != ambient for r in rows):
             raise ValueError(f"every vector must have {ambient} coordinates")
-        if not rows:
-            return cls((), ambient)
-        reduced, _ = rref(rows, ambient)
-        return cls(reduced, ambient)
+        return cls._from_echelon(_il.echelon(rows, ambient), ambient)
 
     @classmethod
     def zero(cls, ambient: int) -> "Subspace":
-        return cls((), ambient)
+        return cls._from_echelon(((), ()), ambient)
 
     @classmethod
     def whole(cls, ambient: int) -> "Subspace":
-        return cls.span(
-            [tuple(Fraction(int(i == j)) for j in range(ambient)) for i in range(ambient)],
-            ambient,
-        )
+        rows = tuple(tuple(int(i == j) for j in range(ambient)) for i in range(ambient))
+        return cls._from_echelon((rows, tuple(range(ambient))), ambient)
+
+    @property
+    def basis(self):
+        """The reduced row echelon basis over Q: a tuple of tuples of Fractions."""
+        return _il.fraction_rows(self._rows, self._pivots)
 
     @property
     def dim(self) -> int:
-        return len(self.basis)
+        return len(self._rows)
 
     def join(self, other: "Subspace") -> "Subspace":
         """The sum ``self + other`` (POC union)."""
         self._check(other)
-        return Subspace.span(self.basis + other.basis, self.ambient)
+        return Subspace._from_echelon(_il.join(self._rows, other._rows, self.ambient),
+                                      self.ambient)
 
     def complement(self) -> "Subspace":
         """The orthogonal complement (annihilator) in Q^n."""
-        return Subspace.span(null_space(self.basis, self.ambient), self.ambient) if self.basis \
-            else Subspace.whole(self.ambient)
+        n = self.ambient
+        return Subspace._from_echelon(
+            _il.echelon(_il.null_space(self._rows, self._pivots, n), n), n)
 
     def meet(self, other: "Subspace") -> "Subspace":
         """The intersection ``self ∩ other`` (POC intersection)."""
         self._check(other)
-        annihilator = self.complement().basis + other.complement().basis
-        if not annihilator:
-            return Subspace.whole(self.ambient)
-        return Subspace.span(null_space(annihilator, self.ambient), self.ambient)
+        return Subspace._from_echelon(
+            _il.meet((self._rows, self._pivots), (other._rows, other._pivots), self.ambient),
+            self.ambient)
 
     def contains(self, v) -> bool:
         """Whether the vector ``v`` lies in the subspace."""
-        v = vector(v)
-        return Subspace.span(self.basis + (v,), self.ambient).dim == self.dim
+        v = _integer_vector(v, self.ambient)
+        return not any(_il.reduce_vector(v, self._rows, self._pivots))
 
     def contains_space(self, other: "Subspace") -> bool:
-        return self.join(other).dim == self.dim
+        self._check(other)
+        return not any(any(_il.reduce_vector(row, self._rows, self._pivots))
+                       for row in other._rows)
 
     def orthogonal_to(self, v) -> bool:
         """Whether ``v`` is orthogonal to every vector of the subspace."""
-        v = vector(v)
-        return all(sum(a * b for a, b in zip(row, v)) == 0 for row in self.basis)
+        v = _il.integer_row(v, rational)
+        return all(sum(a * b for a, b in zip(row, v)) == 0 for row in self._rows)
 
     def project(self, indices) -> "Subspace":
         """The image of the projection onto the coordinates ``indices``."""
         indices = tuple(indices)
-        return Subspace.span([tuple(row[i] for i in indices) for row in self.basis],
-                             len(indices))
+        rows = [[row[i] for i in indices] for row in self._rows]
+        return Subspace._from_echelon(_il.echelon(rows, len(indices)), len(indices))
 
     def zero_on(self, indices) -> "Subspace":
         """The vectors whose ``indices`` coordinates vanish, in the other coordinates."""
+        return self.split(indices)[1]
+
+    def split(self, indices):
+        """``(project(indices), zero_on(indices))`` from one reduction.
+
+        The same pair as the two methods (and as
+        :meth:`gapoc.floating.FloatSubspace.split`), from one elimination
+        with the ``indices`` columns first.
+
+        >>> s = Subspace.span([(1, 0, 1), (0, 1, 1)])
+        >>> [part.dim for part in s.split((2,))], s.split((2,))[1] == s.zero_on((2,))
+        ([1, 1], True)
+        """
         indices = tuple(indices)
-        others = tuple(i for i in range(self.ambient) if i not in indices)
-        conditions = []
-        for i in indices:
-            row = [Fraction(0)] * self.ambient
-            row[i] = Fraction(1)
-            conditions.append(row)
-        restricted = self.meet(Subspace.span(null_space(conditions, self.ambient), self.ambient))
-        return restricted.project(others)
+        width = len(indices)
+        image, rest = _il.split(self._rows, self.ambient, indices)
+        others = self.ambient - len(set(indices))
+        return Subspace._from_echelon(image, width), Subspace._from_echelon(rest, others)
 
     def vectors(self):
         """The basis vectors (a tuple of tuples of Fractions)."""
@@ -129,9 +169,10 @@ class Subspace:
 
     def __eq__(self, other):
         return isinstance(other, Subspace) and other.ambient == self.ambient \
-            and other.basis == self.basis
+            and other._rows == self._rows
 
     def __hash__(self):
+        # the hash of the Fraction basis, as before the integer rows
         return hash((self.ambient, self.basis))
 
     def __repr__(self):
