@@ -413,8 +413,7 @@ def sketch_svg(mechanism, *, title: str | None = None) -> str:
     text = text[text.index("<svg"):]
     text = re.sub(r"<metadata>.*?</metadata>\s*", "", text, flags=re.S)
     text = re.sub(r' d="([^"]*)"', lambda m: ' d="' + " ".join(m.group(1).split()) + '"', text)
-    text = re.sub(r'<g id="[^"]*">\n|</g>\n|\s*<clipPath.*?</clipPath>| clip-path="[^"]*"', "",
-                  text, flags=re.S)
+    text = re.sub(r'\s*<clipPath.*?</clipPath>| clip-path="[^"]*"', "", text, flags=re.S)
     text = _DECIMALS.sub(r"\1", re.sub(r"\n\s+", "\n", text))
     font = "<style type=\"text/css\">text{font-family:'DejaVu Sans',sans-serif}</style>\n"
     return text.replace("</svg>", font + pen.svg_elements(x0, y1) + "\n</svg>")

@@ -1,9 +1,20 @@
-"""Writing a synthesis: ``DIR/catalogue.csv`` and ``DIR/mechanisms/*.json``.
+"""Writing a synthesis: ``DIR/catalogue.csv``, ``DIR/mechanisms/*.json``, and the page
+``DIR/index.html`` with its sketches ``DIR/sketches/*.svg``.
+
+Ids follow the catalogue order (:func:`gapoc.synth.ranking.rank_result`: the
+practical score, ``<target>-0001`` is the best row).  Rows are written in
+that order or by the ``sort`` column, and ``filters``
+(:func:`gapoc.synth.ranking.filter_rows`) keep some of them; a row keeps its
+id whatever the order and filters.  The CSV has the
+columns :data:`OUTPUT_FIELDS`: the search's columns with ``family`` after
+``branch_structures`` and ``joints_per_leg``, ``score`` after
+``coupling_degree``.
 
 Everything is first written into a temporary folder inside ``DIR``, then
-moved into place (mechanism files first, the CSV last), so an interrupted
-run leaves no half-written CSV and the files of two runs never mix.  The
-bytes depend on the results only: the same command gives identical files.
+moved into place (mechanism files, sketches, the page, the CSV last), so an
+interrupted run leaves no half-written CSV and the files of two runs never
+mix.  The bytes depend on the results only: the same command gives
+identical files for every ``jobs``.
 """
 
 from __future__ import annotations
@@ -16,40 +27,108 @@ from gapoc.catalogue.csv_io import catalogue_text
 from gapoc.errors import GapocError
 from gapoc.mechanism_file import dumps_mechanism, write_atomically
 
+from .ranking import check_filters, filter_rows, rank_result, sort_rows
 from .search import CSV_FIELDS
 
-__all__ = ["write_outputs", "summary_table"]
+__all__ = ["write_outputs", "summary_table", "OUTPUT_FIELDS", "FILTERS"]
+
+
+def _output_fields(fields):
+    if "family" in fields:          # the search's columns already have the ranking's
+        return tuple(fields)
+    out = []
+    for name in fields:
+        out.append(name)
+        if name == "branch_structures":
+            out.append("family")
+        elif name == "coupling_degree":
+            out.extend(("joints_per_leg", "score"))
+    return tuple(out)
+
+
+#: the columns of ``catalogue.csv``
+OUTPUT_FIELDS = _output_fields(CSV_FIELDS)
+
+#: the keyword filters ``write_outputs`` accepts (see :func:`gapoc.synth.ranking.filter_rows`)
+FILTERS = ("max_joints_per_leg", "max_over_constraints", "max_kappa", "base_actuated_only",
+           "no_parallelogram")
 
 
 def _public(row):
     return {k: v for k, v in row.items() if not k.startswith("_")}
 
 
-def write_outputs(results, out_dir, keep_rejected: bool = False):
-    """Write the rows (and with ``keep_rejected`` the rejected rows) of ``results``."""
-    rows, files = [], {}
-    for result in results:
+def _sketch_chunk(items):
+    from gapoc.sketch import sketch_svg
+
+    return [(row_id, sketch_svg(mechanism)) for row_id, mechanism in items]
+
+
+def _sketches(mechanisms, jobs):
+    from .parallel import chunked, run_tasks
+
+    chunks = chunked(list(mechanisms.items()), 24)
+    done = run_tasks(_sketch_chunk, chunks, jobs=min(jobs, max(1, len(chunks))),
+                     label="sketches")
+    return {row_id: svg for chunk in done for row_id, svg in chunk}
+
+
+def _move_folder(staging, out_dir, name, files):
+    folder = os.path.join(staging, name)
+    os.makedirs(folder)
+    for filename, text in files.items():
+        with open(os.path.join(folder, filename), "w", encoding="utf-8", newline="\n") as handle:
+            handle.write(text)
+    target = os.path.join(out_dir, name)
+    if os.path.isdir(target):
+        shutil.rmtree(target)
+    os.replace(folder, target)
+
+
+def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | None = None,
+                  filters=None, page: bool = True, jobs: int = 1):
+    """Write the rows (and with ``keep_rejected`` the rejected rows) of ``results``.
+
+    ``sort`` is a column of :data:`gapoc.synth.ranking.SORT_COLUMNS` (default: the
+    score), ``filters`` a dict of :data:`FILTERS`; with ``page`` the folder also
+    gets ``index.html`` and ``sketches/`` (drawn by ``jobs`` workers).  Returns
+    the written rows.  Options are checked before anything is written.
+    """
+    filters = dict(filters or {})
+    unknown = sorted(set(filters) - set(FILTERS))
+    if unknown:
+        raise GapocError(f"filters: unknown filter {', '.join(unknown)}; the filters are "
+                         f"{', '.join(FILTERS)}")
+    check_filters(**filters)
+    sort_rows([], sort)
+    ranked = [rank_result(result) for result in results]
+    rows, mechanisms = [], {}
+    for result in ranked:
         chosen = result.rows + (result.rejected if keep_rejected else [])
-        for row in chosen:
+        if sort is not None:
+            chosen = sort_rows(chosen, sort)
+        for row in filter_rows(chosen, **filters):
             rows.append(_public(row))
-            files[row["id"]] = dumps_mechanism(result.mechanisms[row["id"]])
+            mechanisms[row["id"]] = result.mechanisms[row["id"]]
+    sketches = _sketches(mechanisms, jobs) if page else {}
     try:
         os.makedirs(out_dir, exist_ok=True)
         staging = tempfile.mkdtemp(prefix=".gapoc-staging-", dir=out_dir)
     except OSError as error:
         raise GapocError(f"cannot write to {out_dir}: {error.strerror}") from None
     try:
-        mechanisms = os.path.join(staging, "mechanisms")
-        os.makedirs(mechanisms)
-        for row_id, text in files.items():
-            with open(os.path.join(mechanisms, f"{row_id}.json"), "w", encoding="utf-8",
-                      newline="\n") as handle:
-                handle.write(text)
-        target_dir = os.path.join(out_dir, "mechanisms")
-        if os.path.isdir(target_dir):
-            shutil.rmtree(target_dir)
-        os.replace(mechanisms, target_dir)
-        write_atomically(os.path.join(out_dir, "catalogue.csv"), catalogue_text(rows, CSV_FIELDS))
+        _move_folder(staging, out_dir, "mechanisms",
+                     {f"{k}.json": dumps_mechanism(m) for k, m in mechanisms.items()})
+        if page:
+            from .page import page_html
+
+            _move_folder(staging, out_dir, "sketches",
+                         {f"{k}.svg": svg for k, svg in sketches.items()})
+            summaries = [(result.target, result.counts) for result in ranked]
+            write_atomically(os.path.join(out_dir, "index.html"),
+                             page_html(rows, summaries, sketches))
+        write_atomically(os.path.join(out_dir, "catalogue.csv"),
+                         catalogue_text(rows, OUTPUT_FIELDS))
     except OSError as error:
         raise GapocError(f"cannot write to {out_dir}: {error.strerror}") from None
     finally:
