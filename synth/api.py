@@ -27,7 +27,9 @@ from typing import Any, Mapping, Sequence
 from gapoc.errors import GapocError
 from gapoc.mechanism import Mechanism
 
-from .search import CSV_FIELDS, SynthesisResult
+from .output import OUTPUT_FIELDS
+from .ranking import rank_result
+from .search import SynthesisResult
 
 __all__ = ["synthesize", "Catalogue", "CatalogueRow", "SYNTHESIS_OPTIONS"]
 
@@ -41,17 +43,17 @@ SYNTHESIS_OPTIONS = MappingProxyType({
 
 CatalogueRow = make_dataclass(
     "CatalogueRow",
-    [(name, Any) for name in CSV_FIELDS] + [("mechanism", Mechanism, field(repr=False,
+    [(name, Any) for name in OUTPUT_FIELDS] + [("mechanism", Mechanism, field(repr=False,
                                                                            compare=False))],
     frozen=True)
 CatalogueRow.__module__ = __name__
 CatalogueRow.__doc__ = (
     "One row of a catalogue: an attribute per CSV column "
-    f"({', '.join(CSV_FIELDS)}) and ``mechanism``, the row's generic instance.")
+    f"({', '.join(OUTPUT_FIELDS)}) and ``mechanism``, the row's generic instance.")
 
 
 def _row(data: Mapping[str, Any], mechanism: Mechanism) -> "CatalogueRow":
-    values = {name: data.get(name) for name in CSV_FIELDS}
+    values = {name: data.get(name) for name in OUTPUT_FIELDS}
     return CatalogueRow(**values, mechanism=mechanism)
 
 
@@ -79,11 +81,19 @@ class Catalogue:
                              f"({', '.join(self.targets)}); read counts_by_target[target]")
         return self.counts_by_target[self.targets[0]]
 
-    def write(self, out_dir, *, keep_rejected: bool = False) -> None:
-        """Write ``out_dir/catalogue.csv`` and ``out_dir/mechanisms/<id>.json`` (as the CLI)."""
+    def write(self, out_dir, *, keep_rejected: bool = False, sort: str | None = None,
+              filters: Mapping[str, Any] | None = None, page: bool = True,
+              jobs: int = 1) -> None:
+        """Write ``catalogue.csv``, ``mechanisms/<id>.json`` and the page into ``out_dir``.
+
+        The same files as the command line: rows in catalogue order or by the
+        ``sort`` column, kept by ``filters`` (see :func:`gapoc.synth.output.write_outputs`);
+        ``page`` writes ``index.html`` with ``sketches/`` (drawn by ``jobs`` workers).
+        """
         from .output import write_outputs
 
-        write_outputs(list(self._results), out_dir, keep_rejected=keep_rejected)
+        write_outputs(list(self._results), out_dir, keep_rejected=keep_rejected, sort=sort,
+                      filters=filters, page=page, jobs=jobs)
 
     def summary(self) -> str:
         """The terminal summary the CLI prints (one table per target)."""
@@ -147,4 +157,4 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
                          f"{', '.join(SYNTHESIS_OPTIONS)}")
     settings = {**SYNTHESIS_OPTIONS, **options}
     settings["joint_types"] = tuple(settings["joint_types"])
-    return _catalogue([run(name, **settings) for name in target_names(target)])
+    return _catalogue([rank_result(run(name, **settings)) for name in target_names(target)])
