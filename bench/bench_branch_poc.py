@@ -23,13 +23,31 @@ Every method must give the same numbers (column ``agree``).  Times are the
 best of ``--repeat`` timeit runs, per call; sympy's cache is cleared before
 every baseline call so repeated calls do not measure a cache.
 
+Two more tables, for the exact kernels themselves:
+
+* ``--kernels N``: the integer joint-vector matrices of every pattern of up
+  to N joints (the synthesiser's first instance, at its generic o′), reduced
+  by the Gauss–Jordan elimination on Fractions that :func:`gapoc.exact.rref`
+  used to run (``gapoc.exact._rref_fraction``), by today's ``rref``
+  (integer elimination, Fractions at the end), by the integer echelon form
+  and rank of :mod:`gapoc.integer_linalg`, by the Bareiss rank
+  ``integer_rank``, and all at once by the certified modular ranks of
+  :func:`gapoc.modular_rank.batch_rank`; every rank must agree;
+* ``--library N``: one cold build of the branch library up to N joints
+  (``build_library(N, cache=False)``, one process), CPU and wall seconds and
+  the number of Fractions constructed.  Run it with ``PYTHONPATH`` pointing
+  at a copy of older ``exact.py``/``subspace.py`` to compare (see
+  ``bench/results.md``).
+
 Run ``python bench/bench_branch_poc.py --help``.
 """
 
 from __future__ import annotations
 
 import argparse
+import fractions
 import random
+import time
 import timeit
 from itertools import combinations
 
@@ -140,12 +158,95 @@ def _format(seconds):
     return f"{seconds * 1e6:.0f} µs" if seconds < 1e-3 else f"{seconds * 1e3:.1f} ms"
 
 
+# -- exact kernels and the library build --------------------------------------------------
+
+def pattern_matrices(max_joints):
+    """Integer joint-vector matrices of the first instance of every pattern, by row count."""
+    from gapoc.exact import primitive
+    from gapoc.synth.patterns import enumerate_patterns, pattern_key
+
+    by_rows = {}
+    for pattern in enumerate_patterns(max_joints):
+        branch = build_branch(pattern, random.Random(instance_seed(pattern_key(pattern))))
+        if branch is None:
+            continue
+        o = generic_reference_point([branch])
+        rows = [list(primitive(twist(p, o))) for p in branch_pairs(branch)]
+        by_rows.setdefault(len(rows), []).append(rows)
+    return by_rows
+
+
+def kernel_table(max_joints, repeat):
+    import gapoc.exact as exact
+    from gapoc import integer_linalg
+    from gapoc.modular_rank import batch_rank
+
+    by_rows = pattern_matrices(max_joints)
+    matrices = [m for rows in sorted(by_rows) for m in by_rows[rows]]
+    kernels = (
+        ("rref on Fractions (old)", lambda: [exact._rref_fraction(m) for m in matrices]),
+        ("rref (integer, Fractions at the end)", lambda: [exact.rref(m) for m in matrices]),
+        ("integer_linalg.echelon", lambda: [integer_linalg.echelon(m, 6) for m in matrices]),
+        ("integer_linalg.rank", lambda: [integer_linalg.rank(m) for m in matrices]),
+        ("integer_rank (Bareiss)", lambda: [exact.integer_rank(m) for m in matrices]),
+        ("batch_rank (per row count)", lambda: [r for rows in sorted(by_rows)
+                                                 for r in batch_rank(by_rows[rows])]),
+    )
+    reference = [len(exact._rref_fraction(m)[0]) for m in matrices]
+    agree = reference == [exact.integer_rank(m) for m in matrices] \
+        == [integer_linalg.rank(m) for m in matrices] \
+        == [r for rows in sorted(by_rows) for r in batch_rank(by_rows[rows])] \
+        == [len(exact.rref(m)[0]) for m in matrices]
+    print(f"{len(matrices)} joint-vector matrices of the patterns up to {max_joints} joints; "
+          f"ranks agree: {'yes' if agree else 'NO'}\n")
+    print("| kernel | per matrix | old / kernel |\n| --- | --- | --- |")
+    times = {}
+    for name, run in kernels:
+        timer = timeit.Timer(run)
+        times[name] = min(timer.repeat(repeat=repeat, number=1)) / len(matrices)
+        base = times[kernels[0][0]]
+        print(f"| {name} | {_format(times[name])} | {base / times[name]:.1f}× |", flush=True)
+
+
+def library_build(max_joints):
+    from gapoc.synth.library import build_library
+
+    count = 0
+    original = fractions.Fraction.__new__
+
+    def counting(cls, *args, **kwargs):
+        nonlocal count
+        count += 1
+        return original(cls, *args, **kwargs)
+
+    fractions.Fraction.__new__ = counting
+    try:
+        start, cpu = time.perf_counter(), time.process_time()
+        library = build_library(max_joints, cache=False)
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    finally:
+        fractions.Fraction.__new__ = original
+    print(f"library up to {max_joints} joints: {len(library.records)} records, "
+          f"{len(library.kept)} kept; cpu {cpu:.2f} s, wall {wall:.2f} s, "
+          f"{count:,} Fractions constructed")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeat", type=int, default=5, help="timeit repeats (best is kept)")
     parser.add_argument("--no-symbolic", action="store_true",
                         help="skip the (slow) symbolic-o′ sympy baseline")
+    parser.add_argument("--kernels", type=int, metavar="N",
+                        help="time the exact kernels on the patterns of up to N joints")
+    parser.add_argument("--library", type=int, metavar="N",
+                        help="time one cold library build up to N joints")
     args = parser.parse_args(argv)
+    if args.kernels or args.library:
+        if args.kernels:
+            kernel_table(args.kernels, args.repeat)
+        if args.library:
+            library_build(args.library)
+        return
     methods = [m for m in METHODS if not (args.no_symbolic and m[0] == "sympy symbolic")]
     baseline = "sympy rational"
     print("| branch | f | (dim, r, t, span) | agree | "
