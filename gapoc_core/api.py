@@ -14,8 +14,8 @@ Examples
 (3, '3T0R', 3)
 >>> [b.type for b in report.branches]
 ['3T1R', '3T1R', '3T1R']
->>> load("R∥R∥R").name
-'R∥R∥R'
+>>> load("R-R-R").name, load("RRR").name       # a notation; a catalogue alias
+('{-R-R-R-}', 'serial-planar-3R')
 """
 
 from __future__ import annotations
@@ -102,10 +102,12 @@ def load(mechanism: MechanismLike) -> Mechanism:
         return load_mechanism(mechanism)
     from gapoc import catalogue
 
-    if catalogue.find(mechanism) is not None:
-        return catalogue.load_named(mechanism)
     from . import notation
 
+    named = catalogue.find(mechanism)
+    if named is not None and not (notation.looks_like_notation(mechanism)
+                                  and not _written_as_named(mechanism, named)):
+        return catalogue.load_named(mechanism)
     if notation.looks_like_notation(mechanism):
         return notation.build_mechanism(mechanism)
     if mechanism.endswith(".json"):
@@ -114,6 +116,23 @@ def load(mechanism: MechanismLike) -> Mechanism:
     raise MechanismError(f"{mechanism!r} is not a mechanism file, a known mechanism name "
                          f"({known}) or a structure notation such as 'R∥R∥R' or "
                          f"'3-{{-R⊥P-S-}}[1⊥d]'")
+
+
+def _spelling(text: str) -> str:
+    return " ".join(text.replace("||", "∥").split()).casefold()
+
+
+def _written_as_named(text: str, named: str) -> bool:
+    """Whether ``text`` is the catalogue name or one of its aliases as written.
+
+    The catalogue's lookup ignores hyphens, so ``R-R-R`` (a general 3R chain in
+    the notation) would find the alias ``RRR`` (the planar 3R); a text that is
+    also notation is taken as notation unless it is spelled as a name.
+    """
+    from gapoc import catalogue
+
+    spellings = [named] + list(catalogue.published(named)["aliases"])
+    return _spelling(text) in {_spelling(s) for s in spellings}
 
 
 def parse_structure(text: str):

@@ -175,3 +175,19 @@ def test_several_targets(synth_cache):
 def test_synthesis_errors_name_the_parameter(target, options, words):
     with pytest.raises(GapocError, match=words):
         gapoc.synthesize(target, **options)
+
+
+@pytest.mark.parametrize("text, name", [
+    ("R-R-R", "{-R-R-R-}"),            # notation: a general 3R, not the planar 3R of alias RRR
+    ("3-R-P-S", "3-{-R-P-S-}"),        # notation: R and P general, not the Lee-Shah 3-R⊥P-S
+    ("RRR", "serial-planar-3R"),       # an alias as written
+    ("3-RPS", "3-RPS"),
+    ("r||r||r", "serial-planar-3R"),   # an alias, ASCII and case aside
+    ("Tsai", "3-UPU"),
+])
+def test_notation_is_not_captured_by_a_catalogue_alias(text, name):
+    assert gapoc.load(text).name == name
+
+
+def test_a_general_chain_is_analysed_as_written():
+    assert gapoc.analyze("R-R-R").platform.type != gapoc.analyze("RRR").platform.type
