@@ -31,7 +31,8 @@ from .exact import cross, is_zero, dot, rational
 from .mechanism import JOINT_TYPES, Branch, Joint, Mechanism
 
 __all__ = ["FORMAT", "parse_mechanism", "load_mechanism", "loads_mechanism",
-           "mechanism_to_dict", "dumps_mechanism", "write_atomically", "exact_json_number"]
+           "mechanism_to_dict", "dumps_mechanism", "write_atomically", "exact_json_number",
+           "is_float_written", "float_written_numbers"]
 
 FORMAT = "gapoc.mechanism/1"
 
@@ -193,6 +194,45 @@ def parse_mechanism(data, source: str = "<data>") -> Mechanism:
         raise MechanismError(f"{source}: joint names must be unique; repeated: "
                              f"{', '.join(duplicates)}")
     return Mechanism(name, tuple(parsed), reference)
+
+
+#: a number with at least this many significant digits over a denominator of 2s and 5s
+#: is the decimal (or binary) expansion of a float: known to rounding, not exactly
+FLOAT_DIGITS = 13
+
+
+def is_float_written(x) -> bool:
+    """Whether an exact rational looks like a float written out in full.
+
+    A float's value is a binary fraction; printed, a decimal of 15–17
+    significant digits.  Either way: many significant digits over a
+    denominator with no prime factor but 2 and 5.  ``1/10^12`` and ``2/3``
+    are exact intent; ``0.30000000000000004`` is rounding.
+
+    >>> is_float_written(Fraction(0.1)), is_float_written(Fraction("0.30000000000000004"))
+    (True, True)
+    >>> is_float_written(Fraction(1, 10**12)), is_float_written(Fraction(2, 3))
+    (False, False)
+    """
+    x = Fraction(x)
+    d = x.denominator
+    for p in (2, 5):
+        while d % p == 0:
+            d //= p
+    digits = len(str(abs(x.numerator)).rstrip("0"))
+    return d == 1 and x.denominator > 1 and digits >= FLOAT_DIGITS
+
+
+def float_written_numbers(mechanism: Mechanism) -> int:
+    """How many coordinates of a mechanism are floats written out (see :func:`is_float_written`)."""
+    count = 0
+    for branch in mechanism.branches:
+        for joint in branch.joints:
+            vectors = [joint.axis, joint.point, joint.crank] + list(joint.axes or ())
+            for vec in vectors:
+                if vec is not None:
+                    count += sum(1 for x in vec if is_float_written(x))
+    return count
 
 
 def exact_json_number(x):

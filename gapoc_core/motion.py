@@ -50,6 +50,7 @@ __all__ = [
     "closure_residual",
     "closure_jacobian",
     "close_loops",
+    "project_onto_closure",
     "move_parallel",
     "MOTION_SEED",
 ]
@@ -59,6 +60,9 @@ MOTION_SEED = 20261213
 
 _NEWTON_TOLERANCE = 1e-12
 _NEWTON_ITERATIONS = 60
+#: singular values of the closure Jacobian below this share are cut from the
+#: Gauss–Newton steps of :func:`project_onto_closure`
+_STEP_SHARE = 1e-10
 
 
 # --------------------------------------------------------------------------
@@ -309,6 +313,35 @@ def close_loops(pose: FloatPose) -> FloatPose:
         if not np.all(np.isfinite(flat)):
             break
     raise MotionError("Newton correction did not close the loops")
+
+
+def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
+                         iterations: int = 100):
+    """Gauss–Newton (minimum-norm steps) from the joint values ``flat`` onto closed loops.
+
+    Unlike :func:`close_loops` it never raises: it stops when the residual
+    is below ``tolerance`` or has stopped shrinking (at a constraint
+    singularity the convergence is only linear), and returns
+    ``(flat, residual_norm)`` for the caller to judge.
+    """
+    flat = np.asarray(flat, dtype=float).copy()
+    best, stalled = float("inf"), 0
+    for _ in range(iterations):
+        states = _states(_with_angles(pose, flat))
+        residual = _residual_from(states)
+        norm = float(np.linalg.norm(residual))
+        if norm < tolerance:
+            return flat, norm
+        stalled = stalled + 1 if norm > 0.9 * best else 0
+        if stalled >= 3 or not np.isfinite(norm):
+            break
+        best = min(best, norm)
+        # directions with singular values below this share are not stepped along:
+        # near a rank drop they would send the step far off
+        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=_STEP_SHARE)
+        flat = flat + step
+    current = _residual_from(_states(_with_angles(pose, flat)))
+    return flat, float(np.linalg.norm(current))
 
 
 def _null_space(matrix):

@@ -39,13 +39,32 @@ def format_report(report: dict) -> str:
         redundant = f", {branch['redundant']} redundant" if branch["redundant"] else ""
         lines.append(f"  {branch['name']:<{width}}  f = {branch['dof']}  "
                      f"{_poc_line(branch)}{redundant}")
-    at = report["at_configuration"]
-    same = at["dof"] == report["dof"] and at["platform"] == report["platform"]
-    if same:
-        lines.append("given pose  the same as full cycle")
-    else:
-        lines.append(f"given pose  DOF {at['dof']}   ξ = {at['xi']}   {_poc_line(at['platform'])}"
-                     f"   (a special pose: the full-cycle values above count)")
+    info = report["full_cycle"]
+    if info.get("constraint_singular"):
+        lines.append(_singular_line(report, info))
+    at = report.get("at_configuration")
+    if at is not None:
+        same = at["dof"] == report["dof"] and at["platform"] == report["platform"]
+        if same:
+            lines.append("given pose  the same as full cycle")
+        else:
+            lines.append(f"given pose  DOF {at['dof']} (first order)   ξ = {at['xi']}   "
+                         f"{_poc_line(at['platform'])}   "
+                         f"(a special pose: the full-cycle values above count)")
+        if at["dof"] > report["dof"]:
+            lines.append(f"            at the given pose the first-order mobility {at['dof']} "
+                         f"exceeds the finite DOF {report['dof']}: a constraint singularity "
+                         f"or a meeting of operation modes; the full cycle follows the motion "
+                         f"that leaves it")
+        modes = info.get("modes", [])
+        if len(modes) > 1:
+            lines.append("            OPERATION MODES meet here; walks from the given pose "
+                         "found: " + ", ".join(f"{m['type']} (DOF {m['dof']})" for m in modes)
+                         + "; the full-cycle answer above is the first")
+    tolerance = report.get("tolerance")
+    if tolerance and not tolerance["exact_reading_agrees"]:
+        lines.append(f"tolerance   read {tolerance['reading']} (rank tolerance "
+                     f"{tolerance['rank_tolerance']:g}): " + "; ".join(tolerance["relations"]))
     act = report["actuation"]
     if act["joints"] or act["valid"]:
         status = "valid" if act["valid"] else f"INVALID: {act['reason']}"
@@ -56,11 +75,21 @@ def format_report(report: dict) -> str:
     if coupling is not None and coupling["delta"]:
         lines.append(f"coupling    κ = {coupling['kappa']}   order {', '.join(coupling['ordering'])}"
                      f"   Δ = ({_signed(coupling['delta'])})")
-    info = report["full_cycle"]
     agree = "two poses agree" if info.get("poses_agree") else "POSES DISAGREE: treat with care"
     moved = "" if info.get("moved", True) else ", could not move (rigid)"
     lines.append(f"full cycle  {info['method']}{moved}; {agree}")
     return "\n".join(lines)
+
+
+def _singular_line(report, info):
+    first, finite = info["first_order_dof"], report["dof"]
+    if not info.get("moved", True):
+        return (f"CONSTRAINT SINGULAR  first-order mobility {first}, but no finite motion: "
+                f"the structure is shaky, not mobile")
+    return (f"CONSTRAINT SINGULAR  first-order mobility {first} (Yang's count, the closure "
+            f"Jacobian) but finite mobility {finite} (local dimension of the constraint "
+            f"variety, {info['local_dimension']['method']}); the platform POC above is the "
+            f"finite motion, a first-order reading would overstate it")
 
 
 def report_json(value):

@@ -22,7 +22,8 @@ from __future__ import annotations
 
 from functools import reduce
 
-__all__ = ["loop_dimensions", "dof", "over_constraints", "platform_space", "idle_motions"]
+__all__ = ["loop_dimensions", "dof", "dof_from_loops", "over_constraints", "platform_space",
+           "idle_motions"]
 
 
 def loop_dimensions(spaces) -> list[int]:
@@ -43,7 +44,16 @@ def platform_space(spaces):
 
 def dof(freedoms, spaces) -> int:
     """Yang's DOF: ``Σ f − Σ ξ``."""
-    return sum(freedoms) - sum(loop_dimensions(spaces))
+    return dof_from_loops(freedoms, loop_dimensions(spaces))
+
+
+def dof_from_loops(freedoms, xi) -> int:
+    """Yang's DOF from the branch freedoms and the loop dimensions already found.
+
+    >>> dof_from_loops([4, 4, 4], [5, 4])
+    3
+    """
+    return sum(freedoms) - sum(xi)
 
 
 def over_constraints(xi) -> int:
