@@ -6,7 +6,8 @@
 Without ``--catalogue`` it runs ``python -m gapoc.synth`` (the installed synthesiser, as
 a separate process) into the cache folder.  It prints:
 
-* brute force: closed candidates, valid rows, minimal families;
+* brute force: rows screened out (first-order mobility too low at home), closed
+  candidates judged by finite motion, valid rows, minimal families;
 * gapoc: accepted rows, rows inside the vocabulary, rows the independent finite-motion
   check confirms (on gapoc's own instance);
 * families without a gapoc row (a family: a minimal valid row, up to the order of
@@ -108,7 +109,9 @@ def compare(brute, gapoc):
                   "check": r["check"]} for r in inside if r["key"] not in valid_keys]
     return {
         "counts": {
-            "brute_candidates": len(brute["rows"]), "brute_valid": len(brute["valid"]),
+            "brute_screened": sum(r["screened"] for r in brute["rows"]),
+            "brute_candidates": sum(not r["screened"] for r in brute["rows"]),
+            "brute_valid": len(brute["valid"]),
             "families": len(brute["families"]), "gapoc_rows": len(gapoc),
             "gapoc_inside_vocabulary": len(inside),
             "gapoc_confirmed": sum(r["check"] == "confirmed" for r in inside),
@@ -135,7 +138,8 @@ def run_synthesiser(target, max_joints, n_legs, out_root):
 
 def _print(result, target, seconds):
     c = result["counts"]
-    print(f"{target}: brute force {c['brute_candidates']} closed candidates, "
+    print(f"{target}: brute force {c['brute_screened']} screened out, "
+          f"{c['brute_candidates']} closed candidates judged by finite motion, "
           f"{c['brute_valid']} valid rows, {c['families']} minimal families")
     print(f"gapoc: {c['gapoc_rows']} rows, {c['gapoc_inside_vocabulary']} inside the "
           f"vocabulary, {c['gapoc_confirmed']} confirmed by the independent check")

@@ -9,7 +9,9 @@ up to ``max_joints`` R/P joints:
    full rank, at least ``b`` rotations and at least ``a`` translations;
 2. every assembly of :func:`geometry.assemblies`: an exact instance of ``n`` legs, each
    drawn afresh, must show exactly the stated atoms (up to three draws);
-3. a necessary screen: the first-order mobility at home is at least ``a + b``;
+3. a necessary screen, on the first draw and before the exact check of step 2: the
+   first-order mobility at home is at least ``a + b`` (rows that fail it are kept only
+   as a count, ``screened``);
 4. the verdict of :func:`motion.finite_motion`: a row is valid when both walks agree,
    the DOF is ``a + b`` and the platform type is the target.
 
@@ -18,9 +20,9 @@ Results are plain dicts (JSON-ready) and cached in ``$BRUTEFORCE_CACHE`` (defaul
 
 Examples
 --------
->>> rows = enumerate_rows("1T0R", max_joints=1, n_legs=2, cache=False)  # 2 legs: ⊥ d always
->>> [(r["text"], r["valid"]) for r in rows]
-[('P [1⊥d]', False), ('P [1∥d]', True)]
+>>> rows = enumerate_rows("1T0R", max_joints=1, n_legs=2, cache=False)  # 2 general P's: rigid
+>>> [(r["text"], r["valid"]) for r in rows if not r["screened"]]
+[('P [1∥d]', True)]
 """
 
 from __future__ import annotations
@@ -119,10 +121,19 @@ def leg_screen(leg_type, a: int, b: int) -> str:
 def _rows_of_leg(leg_type, a, b, n_legs):
     rows = []
     for assembly in geometry.assemblies(leg_type):
+        first = geometry.draw_mechanism(leg_type, assembly, n_legs, 0)
+        if first is None:
+            continue
+        # a screen before the exact check: an accidental relation of this draw can only
+        # raise the first-order mobility, so a low one is low for every generic draw
+        if motion.home_dof(first) < a + b:
+            rows.append({"word": list(leg_type.word), "screened": True, "valid": False})
+            continue
         wanted = geometry.stated_atoms(leg_type, assembly)
         instance = None
         for seed in range(_DRAWS):
-            drawn = geometry.draw_mechanism(leg_type, assembly, n_legs, seed)
+            drawn = first if seed == 0 else \
+                geometry.draw_mechanism(leg_type, assembly, n_legs, seed)
             if drawn is None:
                 break
             try:
@@ -134,7 +145,7 @@ def _rows_of_leg(leg_type, a, b, n_legs):
         if instance is None:
             continue
         row = {"word": list(leg_type.word), "atoms": sorted(list(x) for x in wanted),
-               "text": row_text(leg_type.word, wanted), "seed": used}
+               "text": row_text(leg_type.word, wanted), "seed": used, "screened": False}
         home = motion.home_dof(instance)
         row["home_dof"] = home
         if home < a + b:

@@ -99,6 +99,9 @@ def rank(vectors) -> int:
     """
     rows = []
     for v in vectors:
+        if all(type(x) is int for x in v):
+            rows.append(list(v))
+            continue
         v = [Fraction(x) for x in v]
         scale = math.lcm(*(x.denominator for x in v))
         rows.append([int(x * scale) for x in v])

@@ -76,6 +76,11 @@ def _as_float(leg):
     return out
 
 
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def _rotation(s, angle):
     k = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
     return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
@@ -89,7 +94,7 @@ def _leg_state(leg, q):
         s_now = rot @ s
         if kind == "R":
             p_now = rot @ p + trans
-            columns.append(np.concatenate([s_now, np.cross(p_now, s_now)]))
+            columns.append(np.concatenate([s_now, _cross(p_now, s_now)]))
             r = _rotation(s, x)
             step_t = p - r @ p
         else:
@@ -203,7 +208,7 @@ def atoms_at(lines, atoms):
             ok = True
             for leg in lines:
                 (_, si, pi), (_, sj, pj) = leg[i], leg[j]
-                c = np.cross(si, sj)
+                c = _cross(si, sj)
                 if kind == "par":
                     ok &= np.linalg.norm(c) < tol
                 elif kind == "perp":
@@ -211,7 +216,7 @@ def atoms_at(lines, atoms):
                 elif kind == "meet":
                     ok &= abs((pj - pi) @ c) < tol * max(1.0, np.linalg.norm(pj - pi))
                 else:
-                    ok &= np.linalg.norm(np.cross(pj - pi, si)) < tol * \
+                    ok &= np.linalg.norm(_cross(pj - pi, si)) < tol * \
                         max(1.0, np.linalg.norm(pj - pi))
         elif kind in ("pard", "perpd"):
             s = np.linalg.svd(np.array([leg[i][1] for leg in lines]), compute_uv=False)
@@ -223,7 +228,7 @@ def atoms_at(lines, atoms):
                 _, s, p = leg[i]
                 k = np.array([[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]])
                 rows.append(-k)      # x × s = −[s]× x
-                rhs.append(np.cross(p, s))
+                rhs.append(_cross(p, s))
             a, y = np.vstack(rows), np.concatenate(rhs)
             x = np.linalg.lstsq(a, y, rcond=None)[0]
             ok = np.linalg.norm(a @ x - y) < tol * max(1.0, np.linalg.norm(y))
