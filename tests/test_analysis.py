@@ -14,7 +14,7 @@ from fractions import Fraction
 
 import pytest
 
-from gapoc.analysis import analyze, choose_reference_point
+from gapoc.analysis import analyze, choose_reference_point, report_problems
 from gapoc.exact import cross, dot, is_zero, rational, sub
 from gapoc.mechanism import branch_pairs
 from gapoc.mechanism_file import exact_json_number, parse_mechanism
@@ -62,6 +62,9 @@ def _check_consistency(report):
     at = report["at_configuration"]
     assert at["idle_motions"] == at["dof"] - at["platform"]["dim"]
     assert report["full_cycle"]["poses_agree"]
+    assert report_problems(report) == []
+    assert report["full_cycle"]["first_order_dof"] == report["dof"]
+    assert report["full_cycle"]["constraint_singular"] is False
 
 
 # -- the example files ------------------------------------------------------------------
@@ -483,3 +486,29 @@ def test_chosen_actuation_is_valid_for_every_example(file_report, example_name):
     actuation = report["actuation"]
     assert actuation["source"].startswith("chosen") and actuation["valid"]
     assert len(actuation["joints"]) == report["dof"]
+
+
+# -- float-written files -----------------------------------------------------------------
+
+
+def test_float_written_near_relation_is_read_as_the_nearby_exact_chain(build):
+    """Three parallel axes written from floats, one off by 1e-13: read as R∥R∥R, and said so."""
+    import math
+    off = math.pi * 1e-13                     # as a float computation leaves it: 16 digits
+    report = run(build([[R((0, 0, 1), (0, 0, 0)), R((0.0, off, 1.0), (math.sqrt(2), 0.3, 0.0)),
+                         R((0, 0, 1), (2.3, math.sqrt(0.5), 0))]], reference_point=(5, 1, 2)))
+    tolerance = report["tolerance"]
+    assert tolerance["float_written_numbers"] > 0 and not tolerance["exact_reading_agrees"]
+    assert tolerance["reading"].startswith("within tolerance")
+    assert tolerance["exact"]["platform"]["type"] == "2T3R" or \
+        tolerance["exact"]["platform"]["dim"] == 3
+    assert report["at_configuration"]["platform"]["type"] == "2T1R"
+    assert report["platform"]["type"] == "2T1R"          # the full cycle reads the same chain
+    assert any("tolerance" in note for note in tolerance["relations"])
+
+
+def test_exact_rationals_agreeing_with_the_tolerance_say_so(build):
+    report = run(build([[R((0, 0, 1), (0, 0, 0)), R((0, 0, 1), (1, 0, 0))]],
+                       reference_point=(3, 1, 0)))
+    assert report["tolerance"]["exact_reading_agrees"] is True
+    assert report["tolerance"]["reading"] == "exact"

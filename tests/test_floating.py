@@ -122,3 +122,22 @@ def test_empty_and_whole_spaces():
     assert zero.project((0, 1)).dim == 0
     with pytest.raises(ValueError):
         FloatSubspace.span([])
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_split_decides_projection_and_kernel_from_one_rank(seed):
+    """Near the tolerance the two parts still add up: dim = dim(project) + dim(zero_on)."""
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 6))
+    basis = rng.standard_normal((k, 6))
+    # rotation parts nearly dependent, at sizes around the tolerance
+    basis[:, :3] = np.outer(rng.standard_normal(k), rng.standard_normal(3)) + \
+        rng.standard_normal((k, 3)) * 10.0 ** rng.uniform(-11, -6)
+    space = FloatSubspace.span(basis)
+    projection, kernel = space.split((0, 1, 2))
+    assert projection.dim + kernel.dim == space.dim
+    assert space.project((0, 1, 2)).dim == projection.dim
+    assert space.zero_on((0, 1, 2)).dim == kernel.dim
+    # every kept kernel vector really is a vector of the space, zero on the part
+    for row in kernel.basis:
+        assert space.contains(np.concatenate([np.zeros(3), row]))

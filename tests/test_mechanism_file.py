@@ -255,3 +255,14 @@ def test_vendored_examples_match_the_shared_ones(examples_dir, example_table):
         assert vendored == shared, f"tests/data/examples/{name} is out of date"
     assert (VENDORED / "README.md").read_text(encoding="utf-8") == \
         (examples_dir / "README.md").read_text(encoding="utf-8")
+
+
+def test_float_written_numbers_are_counted_exact_intent_is_not():
+    from gapoc.mechanism_file import float_written_numbers, is_float_written, loads_mechanism
+    text = ('{"format": "gapoc.mechanism/1", "branches": [{"joints": ['
+            '{"type": "R", "axis": [0, 0.30000000000000004, 1], "point": [0.1, "2/3", 1.5]},'
+            '{"type": "P", "axis": [0.7071067811865476, 0, 0.7071067811865475]}]}]}')
+    mechanism = loads_mechanism(text)
+    assert float_written_numbers(mechanism) == 3
+    assert not any(is_float_written(x) for x in (Fraction(1, 10), Fraction(2, 3),
+                                                 Fraction(3, 2), Fraction(1, 10**12)))

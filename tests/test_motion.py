@@ -215,3 +215,21 @@ def test_a_rigid_structure_does_not_move(build):
 
 def test_motion_error_is_a_gapoc_error():
     assert issubclass(MotionError, GapocError) and issubclass(MotionError, RuntimeError)
+
+
+def test_projection_onto_closure_returns_to_the_loops(load_example):
+    """A perturbed closed pose is brought back by Gauss–Newton, and the residual is reported."""
+    import numpy as np
+    from gapoc.mechanism_file import parse_mechanism
+    from gapoc.mechanism import branch_pairs
+    from gapoc.motion import closure_residual, float_pose, project_onto_closure
+    mechanism = parse_mechanism(load_example("delta-RRPaR.json"))
+    pairs = [branch_pairs(b) for b in mechanism.branches]
+    pose = float_pose(pairs, mechanism.reference_point, 10.0)
+    start = np.concatenate(pose.angles)
+    flat, residual = project_onto_closure(pose, start + 1e-2 * np.linspace(-1, 1, start.size))
+    assert residual < 1e-12
+    sizes = np.cumsum([len(a) for a in pose.angles])[:-1]
+    from dataclasses import replace
+    closed = replace(pose, angles=tuple(np.split(flat, sizes)))
+    assert np.linalg.norm(closure_residual(closed)) == pytest.approx(residual, abs=1e-15)

@@ -16,7 +16,8 @@ from gapoc.exact import cross, rational
 from gapoc.floating import FloatSubspace
 from gapoc.mechanism import Branch, Joint, branch_pairs, direction_names, twist, Mechanism
 from gapoc.motion import cayley_rotation
-from gapoc.poc import POC, motion_type, read_poc
+from gapoc.poc import (POC, InconsistentRecordError, check_record, motion_type, read_poc,
+                       record_problems)
 from gapoc.subspace import Subspace
 
 
@@ -214,3 +215,45 @@ def test_poc_value():
     poc = POC(1, 1, 0, 1, 1, "0T1R", "[t^1(derived); r^1]")
     assert poc.as_dict()["poc"] == "[t^1(derived); r^1]"
     assert motion_type(3, 0) == "3T0R"
+
+
+# -- one reading, one record ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("record", [
+    # the self-contradictory records of issue 11, as gapoc once emitted them
+    {"dim": 3, "rotations": 1, "translations": 3, "translation_span": 3, "derived": 0,
+     "type": "3T1R", "poc": "[t^3; r^1]"},
+    {"dim": 3, "rotations": 2, "translations": 2, "translation_span": 2, "derived": 0,
+     "type": "2T2R", "poc": "[t^2; r^2]"},
+    {"dim": 2, "rotations": 1, "translations": 1, "translation_span": 2, "derived": 1,
+     "type": "1T1R", "poc": "[t^1; r^1]"},
+    {"dim": 1, "rotations": 0, "translations": 1, "translation_span": 1, "derived": 0,
+     "type": "0T1R", "poc": "[t^1; r^0]"},
+    {"dim": 2, "rotations": 0, "translations": 2, "translation_span": 3, "derived": 1,
+     "type": "2T0R", "poc": "[t^2 ∪ t^1(derived); r^0]"},
+])
+def test_inconsistent_records_are_named(record):
+    assert record_problems(record)
+    with pytest.raises(InconsistentRecordError):
+        check_record(record)
+
+
+@pytest.mark.parametrize("seed", range(60))
+def test_float_read_out_is_one_record_near_the_tolerance(seed):
+    """Rotation parts at sizes around RANK_TOLERANCE: the record still agrees with itself."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 7))
+    basis = rng.standard_normal((k, 6))
+    small = int(rng.integers(0, 4))
+    basis[:, :small] *= 10.0 ** rng.uniform(-10, -6)
+    poc = read_poc(FloatSubspace.span(basis))
+    assert record_problems(poc) == []
+
+
+def test_every_example_record_is_consistent(example_name, load_example):
+    from gapoc.analysis import analyze, report_problems
+    from gapoc.mechanism_file import parse_mechanism
+    report = analyze(parse_mechanism(load_example(example_name)))
+    assert report_problems(report) == []
