@@ -216,27 +216,10 @@ def primitive(a):
 def integer_rank(rows) -> int:
     """The exact rank of an integer matrix by fraction-free (Bareiss) elimination.
 
-    Faster than :func:`rank` for small integer matrices; the same answer.
+    The elimination of :func:`rank`, for rows that are integers already
+    (each entry is taken through ``int``); the same answer.
 
     >>> integer_rank([(2, 4, 6), (1, 2, 3), (0, 0, 5)])
     2
     """
-    matrix = [list(map(int, row)) for row in rows]
-    if not matrix:
-        return 0
-    ncols = len(matrix[0])
-    r, previous = 0, 1
-    for c in range(ncols):
-        pivot = next((i for i in range(r, len(matrix)) if matrix[i][c]), None)
-        if pivot is None:
-            continue
-        matrix[r], matrix[pivot] = matrix[pivot], matrix[r]
-        lead = matrix[r][c]
-        for i in range(r + 1, len(matrix)):
-            factor = matrix[i][c]
-            matrix[i] = [(lead * a - factor * b) // previous for a, b in zip(matrix[i], matrix[r])]
-        previous = lead
-        r += 1
-        if r == len(matrix):
-            break
-    return r
+    return _integer_rank([list(map(int, row)) for row in rows])
