@@ -40,11 +40,13 @@ import html
 import io
 import math
 import re
+from dataclasses import replace
 from fractions import Fraction
 from typing import NamedTuple
 
 from .errors import GapocError
 from .exact import cross, dot, sub
+from .mechanism import pairs_of
 
 __all__ = ["VIEW", "Centre", "project", "common_centres", "sketch_svg", "write_sketch"]
 
@@ -226,11 +228,15 @@ class _Pen:
                 out.append(f'<ellipse cx="{cx:.1f}" cy="{cy:.1f}" rx="{width * 36 * _INCH:.1f}" '
                            f'ry="{height * 36 * _INCH:.1f}" transform="rotate({-angle:.1f} '
                            f'{cx:.1f} {cy:.1f})" {style}/>')
+        classes = {}
         for x, y, words, size, colour, ha, va, bold in self.texts:
             style = (f"font-size:{size}px;fill:{colour};text-anchor:{anchor[ha]};"
                      f"dominant-baseline:{baseline[va]}" + (";font-weight:bold" if bold else ""))
+            name = classes.setdefault(style, f"t{len(classes)}")
             out.append(f'<text x="{(x - x0) * _INCH * 72:.1f}" y="{(y1 - y) * _INCH * 72:.1f}" '
-                       f'style="{style}">{html.escape(words)}</text>')
+                       f'class="{name}">{html.escape(words)}</text>')
+        rules = "".join(f".{name}{{{style}}}" for style, name in classes.items())
+        out.insert(0, f"<style>text{{font-family:'DejaVu Sans',sans-serif}}{rules}</style>")
         return "\n".join(out)
 
 
@@ -382,10 +388,25 @@ def _draw(pen, mechanism):
 _DECIMALS = re.compile(r"(\d+\.\d)\d+")
 
 
-def sketch_svg(mechanism, *, title: str | None = None) -> str:
+def _mark_actuated(mechanism, labels):
+    """The mechanism with the joints named in ``labels`` (joint names or pair labels
+    such as ``C11p``, ``U21a``) marked actuated."""
+    labels = set(labels)
+    if not labels:
+        return mechanism
+    branches = tuple(replace(b, joints=tuple(
+        replace(j, actuated=j.actuated or j.name in labels
+                or any(p.label in labels for p in pairs_of(j)))
+        for j in b.joints)) for b in mechanism.branches)
+    return replace(mechanism, branches=branches)
+
+
+def sketch_svg(mechanism, *, title: str | None = None, actuated=()) -> str:
     """The SVG text of a schematic drawing of ``mechanism`` (deterministic bytes).
 
-    ``title`` (for example the structure notation) is written above the drawing.
+    ``title`` (for example the structure notation) is written above the drawing;
+    ``actuated`` names more joints to draw as actuated (joint names or pair
+    labels, as a catalogue row's ``actuation``: ``["C11p", "R21"]``).
     Numbers are rounded to one decimal (of a point) and matplotlib's metadata is dropped,
     so a sketch of a three-legged mechanism is a few kilobytes.
     """
@@ -398,7 +419,7 @@ def sketch_svg(mechanism, *, title: str | None = None) -> str:
     with matplotlib.rc_context({"svg.hashsalt": "gapoc", "svg.fonttype": "none",
                                 "font.family": "DejaVu Sans", "hatch.linewidth": 0.6}):
         pen = _Pen()
-        x0, x1, y0, y1 = _draw(pen, mechanism)
+        x0, x1, y0, y1 = _draw(pen, _mark_actuated(mechanism, actuated))
         if title:
             pen.text((x0 + x1) / 2, y1, title, fontsize=7, ha="center", va="bottom")
             y1 += 0.5
@@ -415,8 +436,8 @@ def sketch_svg(mechanism, *, title: str | None = None) -> str:
     text = re.sub(r' d="([^"]*)"', lambda m: ' d="' + " ".join(m.group(1).split()) + '"', text)
     text = re.sub(r'\s*<clipPath.*?</clipPath>| clip-path="[^"]*"', "", text, flags=re.S)
     text = _DECIMALS.sub(r"\1", re.sub(r"\n\s+", "\n", text))
-    font = "<style type=\"text/css\">text{font-family:'DejaVu Sans',sans-serif}</style>\n"
-    return text.replace("</svg>", font + pen.svg_elements(x0, y1) + "\n</svg>")
+    text = re.sub(r'<g id="[^"]*">', "<g>", text)
+    return text.replace("</svg>", pen.svg_elements(x0, y1) + "\n</svg>")
 
 
 def write_sketch(mechanism, path, *, title: str | None = None) -> None:

@@ -61,13 +61,18 @@ def _public(row):
 def _sketch_chunk(items):
     from gapoc.sketch import sketch_svg
 
-    return [(row_id, sketch_svg(mechanism)) for row_id, mechanism in items]
+    return [(row_id, sketch_svg(mechanism, actuated=actuated))
+            for row_id, mechanism, actuated in items]
 
 
-def _sketches(mechanisms, jobs):
+def _sketches(rows, mechanisms, jobs):
+    """Every row's sketch, its actuators (the ``actuation`` column) drawn red."""
     from .parallel import chunked, run_tasks
 
-    chunks = chunked(list(mechanisms.items()), 24)
+    items = [(row["id"], mechanisms[row["id"]],
+              tuple(x.strip() for x in str(row.get("actuation") or "").split(",") if x.strip()))
+             for row in rows]
+    chunks = chunked(items, 24)
     done = run_tasks(_sketch_chunk, chunks, jobs=min(jobs, max(1, len(chunks))),
                      label="sketches")
     return {row_id: svg for chunk in done for row_id, svg in chunk}
@@ -110,7 +115,7 @@ def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | 
         for row in filter_rows(chosen, **filters):
             rows.append(_public(row))
             mechanisms[row["id"]] = result.mechanisms[row["id"]]
-    sketches = _sketches(mechanisms, jobs) if page else {}
+    sketches = _sketches(rows, mechanisms, jobs) if page else {}
     try:
         os.makedirs(out_dir, exist_ok=True)
         staging = tempfile.mkdtemp(prefix=".gapoc-staging-", dir=out_dir)

@@ -12,7 +12,8 @@ The **score** (lower is better) weighs what makes a mechanism practical::
 
     score = 3·J + O + 2·κ + 2·A + 2·Pa
 
-* J — joints in the longest leg (a U, an S or a C counts as one joint);
+* J — one-freedom joints in the longest leg (a C or a U counts 2, an S 3:
+  as ``--max-joints`` counts them);
 * O — over-constraints; κ — the coupling degree (unknown counts as 3);
 * A — how far the farthest actuator is from the base (0: every actuated
   joint is its leg's first joint; no valid actuation counts as 5);
@@ -41,6 +42,7 @@ import re
 from dataclasses import replace
 
 from gapoc.errors import GapocError
+from gapoc.mechanism import JOINT_FREEDOM
 
 __all__ = ["family", "leg_joints", "joints_per_leg", "parallelograms", "actuator_distance",
            "base_actuated", "score", "RANK_FIELDS", "SORT_COLUMNS", "ranked_row", "sort_rows",
@@ -87,8 +89,13 @@ def leg_joints(row):
 
 
 def joints_per_leg(row) -> int:
-    """Joints in the longest leg (a U, S or C is one joint)."""
-    return max(len(leg) for leg in leg_joints(row))
+    """One-freedom joints in the longest leg (C and U count 2, S 3), as the
+    synthesiser's ``max_joints`` counts them.
+
+    >>> joints_per_leg({"branch_structures": "R∥R∥C + P-U-S; 3⊥1"})
+    6
+    """
+    return max(sum(JOINT_FREEDOM[t] for t in leg) for leg in leg_joints(row))
 
 
 def parallelograms(row) -> int:
