@@ -64,7 +64,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .floating import RANK_TOLERANCE
-from .motion import MOTION_SEED, FloatPose, closure_jacobian, project_onto_closure
+from .motion import (MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
+                     project_onto_closure)
 
 __all__ = ["SCALES", "SINGULAR_SHARE", "LocalDimension", "local_dimension", "jacobian_rank"]
 
@@ -162,7 +163,6 @@ def _schur(jacobian, frame):
 
 def _deflated_system(pose, flat, frame):
     """Residual and Jacobian of ``[closure; Schur complement]`` (isosingular deflation)."""
-    from .motion import closure_residual
     residual = closure_residual(_at(pose, flat))
     jacobian = _jacobian_at(pose, flat)
     extra = _schur(jacobian, frame).ravel()
@@ -185,12 +185,18 @@ def _deflate(pose, flat, rank, u, vt):
     null space is the tangent space of the variety.
     """
     frame = (u[:, :rank], vt[:rank].T, u[:, rank:], vt[rank:].T)
+    best, best_norm = flat, float("inf")
     for _ in range(8):
         values, jacobian = _deflated_system(pose, flat, frame)
-        if np.linalg.norm(values) < 1e-14:
+        norm = float(np.linalg.norm(values))
+        if norm < best_norm:
+            best, best_norm = flat, norm
+        if norm < 1e-14 or norm > 10 * best_norm:
             break
-        step, *_ = np.linalg.lstsq(jacobian, -values, rcond=None)
+        # the tangent directions have (finite-difference) zero singular values: cut them
+        step, *_ = np.linalg.lstsq(jacobian, -values, rcond=RANK_TOLERANCE)
         flat = flat + step
+    flat = best
     values, jacobian = _deflated_system(pose, flat, frame)
     kept, _, _, null = jacobian_rank(jacobian, SINGULAR_SHARE)
     return _at(pose, flat), null[kept:], float(np.linalg.norm(values))

@@ -38,7 +38,7 @@ from fractions import Fraction
 import numpy as np
 
 from .errors import MotionError
-from .exact import add, cross, dot, scale, sub
+from .exact import add, dot, scale, sub
 from .floating import RANK_TOLERANCE
 
 __all__ = [
