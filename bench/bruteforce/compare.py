@@ -99,9 +99,12 @@ def compare(brute, gapoc):
     twins = [[(r["id"], r["structure"]) for r in group]
              for key, group in sorted(gapoc_keys.items()) if len(group) > 1]
     non_minimal = []
+    index = families.writing_index(valid_pairs)
     for r in inside:
-        weaker = [w for w in brute["valid"] if families.weaker_exists(
-            r["word"], r["atoms"], [(w["word"], w["atoms"])])]
+        if not families.weaker_exists(r["word"], r["atoms"], index):
+            continue
+        weaker = [w for w in brute["valid"] if len(w["word"]) == len(r["word"]) and
+                  families.weaker_exists(r["word"], r["atoms"], [(w["word"], w["atoms"])])]
         if weaker:
             non_minimal.append({"id": r["id"], "structure": r["structure"], "geometry": r["text"],
                                 "weaker": sorted({w["text"] for w in weaker})[:3]})

@@ -8,7 +8,8 @@ up to ``max_joints`` R/P joints:
    stronger type, enumerated on its own) and whose serial motion at a random pose has
    full rank, at least ``b`` rotations and at least ``a`` translations;
 2. every assembly of :func:`geometry.assemblies`: an exact instance of ``n`` legs, each
-   drawn afresh, must show exactly the stated atoms (up to three draws);
+   drawn afresh, must show exactly the stated atoms, and no leg may be singular at home
+   (up to four draws: small random integers meet accidents);
 3. a necessary screen, on the first draw and before the exact check of step 2: the
    first-order mobility at home is at least ``a + b`` (rows that fail it are kept only
    as a count, ``screened``);
@@ -38,7 +39,7 @@ import motion
 
 __all__ = ["parse_target", "default_legs", "enumerate_rows", "row_text", "leg_screen"]
 
-_DRAWS = 3
+_DRAWS = 4
 _HERE = Path(__file__).resolve().parent
 
 
@@ -130,29 +131,34 @@ def _rows_of_leg(leg_type, a, b, n_legs):
             rows.append({"word": list(leg_type.word), "screened": True, "valid": False})
             continue
         wanted = geometry.stated_atoms(leg_type, assembly)
-        instance = None
+        instance, closed = None, False
         for seed in range(_DRAWS):
             drawn = first if seed == 0 else \
                 geometry.draw_mechanism(leg_type, assembly, n_legs, seed)
             if drawn is None:
                 break
             try:
-                if geometry.mechanism_atoms(drawn) == wanted:
-                    instance, used = drawn, seed
-                    break
+                if geometry.mechanism_atoms(drawn) != wanted:
+                    continue
             except geometry.OutsideVocabulary:
                 continue
-        if instance is None:
+            closed = True
+            # a leg singular at home by an accident of small numbers: draw again
+            if not motion.leg_singular_at_home(drawn):
+                instance, used = drawn, seed
+                break
+        if not closed:
             continue
         row = {"word": list(leg_type.word), "atoms": sorted(list(x) for x in wanted),
-               "text": row_text(leg_type.word, wanted), "seed": used, "screened": False}
+               "text": row_text(leg_type.word, wanted), "screened": False}
+        if instance is None:
+            rows.append(dict(row, valid=False, reason="a leg singular at home in every draw "
+                             "(idle motion or a relation the motion breaks)"))
+            continue
         home = motion.home_dof(instance)
-        row["home_dof"] = home
+        row.update(seed=used, home_dof=home)
         if home < a + b:
             row.update(valid=False, reason=f"first-order mobility {home} < {a + b} at home")
-        elif motion.leg_singular_at_home(instance):
-            row.update(valid=False, reason="a leg singular at home (idle motion or a "
-                       "relation the motion breaks)")
         else:
             v = motion.finite_motion(instance, seed=used, atoms=wanted)
             row.update(dof=v.dof, type=v.type, agreed=v.agreed)

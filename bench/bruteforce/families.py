@@ -27,7 +27,7 @@ False
 
 from __future__ import annotations
 
-__all__ = ["orbit", "normal_form", "minimal", "weaker_exists"]
+__all__ = ["orbit", "normal_form", "minimal", "weaker_exists", "writing_index"]
 
 
 def _swap(word, atoms, i):
@@ -76,22 +76,28 @@ def normal_form(word, atoms):
     return min((w, tuple(sorted(a))) for w, a in orbit(word, atoms))
 
 
-def weaker_exists(word, atoms, others) -> bool:
-    """Whether a writing of one of ``others`` (``(word, atoms)`` pairs) has the same
-    word as ``word`` and a proper subset of ``atoms``."""
-    mine = frozenset(tuple(a) for a in atoms)
-    for w, a in others:
+def writing_index(rows):
+    """``{word: [atom sets]}`` over every writing of every row (``(word, atoms)`` pairs)."""
+    index = {}
+    for w, a in rows:
         for w2, a2 in orbit(w, a):
-            if w2 == tuple(word) and a2 < mine:
-                return True
-    return False
+            index.setdefault(w2, set()).add(a2)
+    return index
+
+
+def weaker_exists(word, atoms, others) -> bool:
+    """Whether a writing of one of ``others`` (``(word, atoms)`` pairs, or an index of
+    :func:`writing_index`) has the same word as ``word`` and a proper subset of ``atoms``.
+
+    >>> weaker_exists(("P", "R"), [("par", 0, 1), ("pard", 0)], [(("R", "P"), [("par", 0, 1)])])
+    True
+    """
+    index = others if isinstance(others, dict) else writing_index(others)
+    mine = frozenset(tuple(a) for a in atoms)
+    return any(a < mine for a in index.get(tuple(word), ()))
 
 
 def minimal(rows):
     """Indices of the rows (``(word, atoms)`` pairs) that no other row makes non-minimal."""
-    keyed = [(tuple(w), frozenset(tuple(x) for x in a)) for w, a in rows]
-    by_length = {}
-    for w, a in keyed:
-        by_length.setdefault(len(w), []).append((w, a))
-    return [i for i, (w, a) in enumerate(keyed)
-            if not weaker_exists(w, a, [r for r in by_length[len(w)] if len(r[1]) < len(a)])]
+    index = writing_index(rows)
+    return [i for i, (w, a) in enumerate(rows) if not weaker_exists(w, a, index)]

@@ -43,7 +43,7 @@ __all__ = ["LegType", "Assembly", "leg_types", "assemblies", "stated_atoms", "dr
            "common_directions"]
 
 #: range of the random integer coordinates of a generic instance
-COORDINATE_RANGE = 7
+COORDINATE_RANGE = 30
 
 
 class OutsideVocabulary(ValueError):
