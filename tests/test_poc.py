@@ -8,6 +8,7 @@ twist and every joint direction), and its type must not depend on o′.
 from __future__ import annotations
 
 import random
+from pathlib import Path
 from fractions import Fraction
 
 import pytest
@@ -256,4 +257,15 @@ def test_every_example_record_is_consistent(example_name, load_example):
     from gapoc.analysis import analyze, report_problems
     from gapoc.mechanism_file import parse_mechanism
     report = analyze(parse_mechanism(load_example(example_name)))
+    assert report_problems(report) == []
+
+
+_CATALOGUE = sorted((Path(__file__).resolve().parents[1] / "catalogue" / "mechanisms").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", _CATALOGUE, ids=lambda p: p.stem)
+def test_every_catalogue_record_is_consistent(path):
+    from gapoc.analysis import analyze, report_problems
+    from gapoc.mechanism_file import load_mechanism
+    report = analyze(load_mechanism(path))
     assert report_problems(report) == []
