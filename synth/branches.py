@@ -62,7 +62,7 @@ def instance_seed(key: str, salt: int = 0) -> int:
     return zlib.crc32(f"{key}#{salt}".encode())
 
 
-def generic_reference_point(branches, start: int = 1):
+def generic_reference_point(branches, start: int = 1) -> tuple[int, int, int]:
     """An integer point on no joint axis of the given branches."""
     pairs = [p for b in branches for p in branch_pairs(b)]
     for k in range(start, start + 200):
@@ -84,7 +84,7 @@ def _integer_rows(twists):
     return rows
 
 
-def branch_numbers(branch):
+def branch_numbers(branch) -> tuple[int, int, int, int]:
     """Exact (dim, rotations, translations, translation_span) of a branch at a generic o′."""
     pairs = branch_pairs(branch)
     o = generic_reference_point([branch])
@@ -170,12 +170,12 @@ def branch_record(key: str) -> BranchRecord:
     return BranchRecord(key, pattern.size, *numbers, persistent, conditional, text)
 
 
-def branch_records(keys):
+def branch_records(keys) -> list[BranchRecord]:
     """Records for a chunk of keys (the unit of parallel work)."""
     return [branch_record(k) for k in keys]
 
 
-def weaker_keys(key: str):
+def weaker_keys(key: str) -> list[str]:
     """Keys of the patterns with one relation fewer that must change the POC.
 
     Every parallelism is tried (an axis split off its class), every

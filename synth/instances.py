@@ -9,8 +9,8 @@ own joints and says which relations survive.
 Examples
 --------
 >>> import random
->>> from gapoc.synth.patterns import BranchPattern
->>> rrr = BranchPattern(("R", "R", "R"), (0, 0, 0), frozenset(), (), ())
+>>> from gapoc.axis_pattern import AxisPattern
+>>> rrr = AxisPattern(("R", "R", "R"), (0, 0, 0), frozenset(), (), ())
 >>> branch = build_branch(rrr, random.Random(1))
 >>> [j.type for j in branch.joints], len({j.axis for j in branch.joints})
 (['R', 'R', 'R'], 1)
@@ -24,18 +24,18 @@ import random
 from fractions import Fraction
 from itertools import combinations
 
+from gapoc.axis_pattern import elements
 from gapoc.exact import cross, dot, is_zero, primitive, sub
 from gapoc.mechanism import Branch, Joint, branch_pairs
 from gapoc.motion import move_serial_exactly
 
 __all__ = ["build_branch", "relations_hold", "relations_after_motion",
-           "relations_after_float_motion", "element_spans",
-           "random_direction"]
+           "relations_after_float_motion", "random_direction"]
 
 _ATTEMPTS = 40
 
 
-def random_direction(rng: random.Random, normal_to=()):
+def random_direction(rng: random.Random, normal_to=()) -> tuple | None:
     """A random small integer direction perpendicular to every vector in ``normal_to``."""
     normal_to = [primitive(v) for v in normal_to]
     independent = []
@@ -60,13 +60,6 @@ def _random_point(rng):
     return tuple(rng.randint(-6, 6) for _ in range(3))
 
 
-def element_spans(pattern):
-    """The printed joints of a pattern: ``(type, axes)`` with C, U and S grouped."""
-    from .patterns import _elements
-
-    return _elements(pattern)
-
-
 def _assign_directions(pattern, rng, directions, normal_to):
     classes = sorted(set(pattern.classes), key=lambda c: (c not in directions, c))
     assigned = {}
@@ -86,7 +79,8 @@ def _assign_directions(pattern, rng, directions, normal_to):
 
 
 def build_branch(pattern, rng: random.Random, *, branch_number: int | None = None,
-                 directions=None, normal_to=None, centres=None, name: str = "chain"):
+                 directions=None, normal_to=None, centres=None,
+                 name: str = "chain") -> Branch | None:
     """A generic instance of ``pattern`` as a :class:`~gapoc.mechanism.Branch`.
 
     ``directions`` fixes the direction of some classes, ``normal_to`` makes
@@ -203,7 +197,7 @@ def _joint_name(letter, branch_number, index):
 
 def _make_branch(pattern, assigned, points, rng, branch_number, name):
     joints, pitches = [], set()
-    for letter, axes in element_spans(pattern):
+    for letter, axes in elements(pattern):
         label = _joint_name(letter, branch_number, len(joints) + 1)
         first = axes[0]
         direction = assigned[pattern.classes[first]]
@@ -311,7 +305,7 @@ def _inside_s(branch):
     return inside
 
 
-def relations_hold(pattern, branch, exact_only: bool = False, pairs=None):
+def relations_hold(pattern, branch: Branch, exact_only: bool = False, pairs=None):
     """Check the pattern's relations on a branch (optionally at moved ``pairs``).
 
     With ``exact_only``, returns False also when a relation holds that the
@@ -324,7 +318,7 @@ def relations_hold(pattern, branch, exact_only: bool = False, pairs=None):
     return result
 
 
-def relations_after_motion(pattern, branch, seeds=(1, 2)):
+def relations_after_motion(pattern, branch: Branch, seeds=(1, 2)) -> dict:
     """Which relation kinds survive exact finite motion of the branch's own joints."""
     pairs = branch_pairs(branch)
     survived = {"parallel": True, "perpendicular": True, "concurrent": True}
@@ -336,7 +330,7 @@ def relations_after_motion(pattern, branch, seeds=(1, 2)):
     return survived
 
 
-def relations_after_float_motion(pattern, branch, seeds=(1, 2)):
+def relations_after_float_motion(pattern, branch: Branch, seeds=(1, 2)) -> dict:
     """The same question as :func:`relations_after_motion`, answered in floats.
 
     Faster; relations are judged with :data:`gapoc.floating.RANK_TOLERANCE` on

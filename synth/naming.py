@@ -25,10 +25,11 @@ from __future__ import annotations
 from fractions import Fraction
 from functools import lru_cache
 
+from gapoc.axis_pattern import elements
 from gapoc.exact import cross, dot, is_zero, sub
 from gapoc.mechanism import branch_pairs
 
-from .instances import element_spans, relations_hold
+from .instances import relations_hold
 
 __all__ = ["known_name", "is_instance_of"]
 
@@ -82,7 +83,7 @@ def is_instance_of(patterns, assembly, mechanism) -> bool:
     if len(mechanism.branches) != len(patterns):
         return False
     for pattern, branch in zip(patterns, mechanism.branches):
-        letters = [letter for letter, _ in element_spans(pattern)]
+        letters = [letter for letter, _ in elements(pattern)]
         if letters != [j.type for j in branch.joints]:
             return False
         if not all(relations_hold(pattern, branch).values()):

@@ -21,8 +21,8 @@ from gapoc.analysis import analyze, choose_reference_point
 from gapoc.exact import rank
 from gapoc.mechanism import branch_pairs, twist
 from gapoc.notation import build_mechanism, parse_structure
-from gapoc.synth.branches import branch_record
-from gapoc.synth.patterns import (BranchPattern, axis_numbers, canonical, enumerate_patterns,
+from gapoc.synth.branches import branch_record, instance_seed
+from gapoc.synth.patterns import (AxisPattern, axis_numbers, canonical, enumerate_patterns,
                                   parse_key, pattern_graph, pattern_key, structure_text)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -31,17 +31,17 @@ from synth_fixtures import synth_cache  # noqa: E402,F401  (GAPOC_CACHE for the 
 PATTERNS_4 = list(enumerate_patterns(4))
 
 
-def _relabelled(pattern: BranchPattern, rng: random.Random) -> BranchPattern:
+def _relabelled(pattern: AxisPattern, rng: random.Random) -> AxisPattern:
     """The same pattern with its class numbers permuted (not canonical any more)."""
     classes = sorted(set(pattern.classes))
     image = dict(zip(classes, rng.sample(range(10, 10 + len(classes)), len(classes))))
-    return BranchPattern(pattern.kinds, tuple(image[c] for c in pattern.classes),
+    return AxisPattern(pattern.kinds, tuple(image[c] for c in pattern.classes),
                          frozenset(tuple(sorted((image[a], image[b])))
                                    for a, b in pattern.perpendicular),
                          tuple(reversed(pattern.concurrent)), tuple(reversed(pattern.coaxial)))
 
 
-def _isomorphic(p: BranchPattern, q: BranchPattern) -> bool:
+def _isomorphic(p: AxisPattern, q: AxisPattern) -> bool:
     return nx.is_isomorphic(pattern_graph(p), pattern_graph(q),
                             node_match=categorical_node_match("kind", None),
                             edge_match=categorical_multiedge_match("relation", None))
@@ -57,7 +57,7 @@ def test_enumeration_size_and_unique_keys():
     # every pattern of size 1..4 appears, and sizes grow
     assert {p.size for p in PATTERNS_4} == {1, 2, 3, 4}
     assert [p.size for p in PATTERNS_4] == sorted(p.size for p in PATTERNS_4)
-    assert pattern_key(BranchPattern(("R",), (0,), frozenset(), (), ())) in keys
+    assert pattern_key(AxisPattern(("R",), (0,), frozenset(), (), ())) in keys
 
 
 def test_parse_key_inverts_pattern_key():
@@ -179,6 +179,16 @@ def test_every_structure_text_parses_with_the_same_relations():
         if wanted_perp != got_perp:
             failures.append(f"{pattern_key(p)} -> {text!r}: perpendicular relations differ")
     assert not failures, f"{len(failures)} texts do not read back:\n" + "\n".join(failures[:12])
+
+
+def test_as_branch_equals_reading_the_text_back():
+    """Two ways to the notation's value of a pattern: converted directly, or printed by
+    structure_text and read back by parse_structure (what mixed rows once did)."""
+    sample = PATTERNS_4 + [p for p in enumerate_patterns(5, helical=True, min_joints=5)
+                           if instance_seed(pattern_key(p)) % 37 == 0]
+    different = [pattern_key(p) for p in sample
+                 if p.as_branch() != parse_structure(structure_text(p)).branches[0]]
+    assert not different, different[:12]
 
 
 def _exact_numbers(mechanism):

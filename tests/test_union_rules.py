@@ -33,7 +33,7 @@ from gapoc.rules.union import (PredictedPOC, atom_rank, predict_key, predict_poc
 from gapoc.synth.branches import branch_numbers, branch_record, instance_seed, weaker_keys
 from gapoc.synth.instances import build_branch
 from gapoc.synth.library import build_library
-from gapoc.synth.patterns import BranchPattern, enumerate_patterns, parse_key, pattern_key
+from gapoc.synth.patterns import AxisPattern, enumerate_patterns, parse_key, pattern_key
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache  # noqa: E402,F401
@@ -235,7 +235,7 @@ def _relabelled(pattern):
     """The same pattern with its class numbers reversed (not canonical)."""
     top = max(pattern.classes)
     flip = {c: top - c for c in pattern.classes}
-    return BranchPattern(pattern.kinds, tuple(flip[c] for c in pattern.classes),
+    return AxisPattern(pattern.kinds, tuple(flip[c] for c in pattern.classes),
                          frozenset(tuple(sorted((flip[a], flip[b])))
                                    for a, b in pattern.perpendicular),
                          pattern.concurrent, pattern.coaxial)
@@ -314,13 +314,13 @@ def test_translation_span_rule():
 
 
 @pytest.mark.parametrize("pattern, words", [
-    (BranchPattern(("R", "Q"), (0, 1), frozenset(), (), ()), "unknown joint kind 'Q'"),
-    (BranchPattern(("R", "R"), (0,), frozenset(), (), ()), "2 joints but 1 classes"),
-    (BranchPattern((), (), frozenset(), (), ()), "at least one joint"),
-    (BranchPattern(("R", "P"), (0, 1), frozenset({(0, 3)}), (), ()), "perpendicular pair"),
-    (BranchPattern(("R", "P"), (0, 1), frozenset(), ((0, 1),), ()), "concurrent group"),
-    (BranchPattern(("R", "R"), (0, 0), frozenset(), ((0, 1),), ()), "non-parallel"),
-    (BranchPattern(("R", "P"), (0, 1), frozenset(), (), ((0, 1),)), "coaxial pair"),
+    (AxisPattern(("R", "Q"), (0, 1), frozenset(), (), ()), "unknown joint kind 'Q'"),
+    (AxisPattern(("R", "R"), (0,), frozenset(), (), ()), "2 joints but 1 classes"),
+    (AxisPattern((), (), frozenset(), (), ()), "at least one joint"),
+    (AxisPattern(("R", "P"), (0, 1), frozenset({(0, 3)}), (), ()), "perpendicular pair"),
+    (AxisPattern(("R", "P"), (0, 1), frozenset(), ((0, 1),), ()), "concurrent group"),
+    (AxisPattern(("R", "R"), (0, 0), frozenset(), ((0, 1),), ()), "non-parallel"),
+    (AxisPattern(("R", "P"), (0, 1), frozenset(), (), ((0, 1),)), "coaxial pair"),
 ])
 def test_malformed_patterns_are_refused(pattern, words):
     with pytest.raises(NotationError, match=words):
