@@ -22,6 +22,7 @@ import random
 from dataclasses import replace
 from fractions import Fraction
 from itertools import combinations
+from typing import NamedTuple
 
 from .errors import NotationError
 from .exact import null_space, primitive
@@ -441,6 +442,17 @@ def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None
     return replace(mechanism, notes=_implied_note(found))
 
 
+class _Geometry(NamedTuple):
+    """One draw: directions of the parallel groups and Pa cranks, line bases, common
+    points (their entities and coordinates)."""
+
+    directions: dict    # group root -> integer direction
+    cranks: dict        # ("crank", b, j) -> integer direction
+    bases: dict         # line root -> integer point on the line
+    entities: list      # [(line roots, S joints)] of each common point or S centre
+    points: list        # integer coordinates of each entity
+
+
 def _search(plan, rng):
     """Draw until an instance has no unstated relation, or only forced ones.
 
@@ -463,7 +475,7 @@ def _search(plan, rng):
                 break
             bases, entities, points = _draw_positions(plan, directions, rng)
             found = _accidental(plan, directions, cranks, bases, entities, points)
-            geometry = (directions, cranks, bases, entities, points)
+            geometry = _Geometry(directions, cranks, bases, entities, points)
             if not found:
                 return geometry, {}, problems
             evidence.append(found)

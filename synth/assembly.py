@@ -10,13 +10,18 @@ concurrent group: ``general`` or ``common`` (one common point o for all
 branches).  An assembly is weaker than another when each of its conditions
 is weaker or equal.
 
+An :class:`AssemblyChoice` is one choice per class and group; the
+conditions it states are the notation's own values
+(:class:`gapoc.structure.Assembly`, by :func:`stated_conditions`), which the
+bracket text, the words and the structure column are printed from.
+
 Examples
 --------
 >>> from gapoc.synth.patterns import parse_key
 >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
 >>> len(assembly_options(rps, prismatic=False)), len(assembly_options(rps))   # the P too
 (6, 18)
->>> a = Assembly(((0, "normal"),), ((0, "general"),))
+>>> a = AssemblyChoice(((0, "normal"),), ((0, "general"),))
 >>> assembly_text(rps, a), assembly_words(rps, a)
 ('[1⊥d]', 'axis 1 (R) of every branch ⊥ one common direction d')
 """
@@ -25,16 +30,22 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
+from typing import NamedTuple
 from itertools import combinations, product
 
+from gapoc.axis_pattern import AxisPattern
 from gapoc.exact import cross, is_zero
 from gapoc.mechanism import Mechanism, branch_pairs
+
+from gapoc.structure import SYMBOL, Structure, merge_conditions
+from gapoc.structure import Assembly as Condition
 
 from .instances import build_branch, random_direction
 from .patterns import axis_numbers, structure_text
 
-__all__ = ["Assembly", "assembly_options", "is_weaker", "assembly_text", "assembly_words",
-           "build_parallel_mechanism", "build_mixed_mechanism", "structure_notation",
+__all__ = ["AssemblyChoice", "LegPlacement", "assembly_options", "is_weaker", "stated_conditions",
+           "condition_text", "assembly_text", "assembly_words", "build_parallel_mechanism",
+           "build_mixed_mechanism", "structure_notation", "structure_value",
            "DIRECTION_CONDITIONS", "CONDITION_RANK", "rotation_classes"]
 
 DIRECTION_CONDITIONS = ("general", "normal", "parallel")
@@ -45,8 +56,12 @@ _LEG_ATTEMPTS = 20
 
 
 @dataclass(frozen=True)
-class Assembly:
-    """``directions``: ((class, condition), ...); ``centres``: ((group, condition), ...)."""
+class AssemblyChoice:
+    """One choice of the vocabulary for each class and concurrent group of a pattern.
+
+    ``directions``: ((class, condition), ...); ``centres``: ((group, condition), ...).
+    :func:`stated_conditions` gives the assembly conditions it states.
+    """
 
     directions: tuple
     centres: tuple
@@ -56,7 +71,7 @@ class Assembly:
         return all(c == "general" for _, c in self.directions + self.centres)
 
 
-def rotation_classes(pattern):
+def rotation_classes(pattern: AxisPattern) -> list[int]:
     """Classes of R or H axes that an assembly condition can address.
 
     The axes of an S are left out: an S has no axes of its own to align.
@@ -66,14 +81,14 @@ def rotation_classes(pattern):
                    if k in ("R", "H") and i not in s_axes})
 
 
-def direction_classes(pattern):
+def direction_classes(pattern: AxisPattern) -> list[int]:
     """Every class of axes an assembly condition can address: rotation classes and the
     classes of prismatic directions (P, Pa pivots), not the axes of an S."""
     s_axes = {i for g in pattern.concurrent if len(g) == 3 and len(g) < pattern.size for i in g}
     return sorted({c for i, c in enumerate(pattern.classes) if i not in s_axes})
 
 
-def assembly_options(pattern, prismatic: bool = True):
+def assembly_options(pattern: AxisPattern, prismatic: bool = True) -> list[AssemblyChoice]:
     """Every assembly of the vocabulary for a symmetric mechanism of ``pattern``.
 
     ``prismatic=False`` leaves classes of prismatic directions (P, Pa pivots
@@ -85,11 +100,11 @@ def assembly_options(pattern, prismatic: bool = True):
     options = []
     for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes)):
         for cents in product(_CENTRE_CONDITIONS, repeat=len(groups)):
-            options.append(Assembly(tuple(zip(classes, dirs)), tuple(zip(groups, cents))))
+            options.append(AssemblyChoice(tuple(zip(classes, dirs)), tuple(zip(groups, cents))))
     return options
 
 
-def is_weaker(a: Assembly, b: Assembly) -> bool:
+def is_weaker(a: AssemblyChoice, b: AssemblyChoice) -> bool:
     """Whether ``a`` asks strictly less than ``b`` (same pattern)."""
     pairs = list(zip(a.directions, b.directions)) + list(zip(a.centres, b.centres))
     ranks = [(CONDITION_RANK[x[1]], CONDITION_RANK[y[1]]) for x, y in pairs]
@@ -99,51 +114,88 @@ def is_weaker(a: Assembly, b: Assembly) -> bool:
     return weaker_or_equal and any(p != q for p, q in ranks)
 
 
-def _stated_conditions(pattern, assembly: Assembly):
-    """The non-general conditions as ``(axes, relation, name, kind)``, named d, d2, …, o, o2, …
+def stated_conditions(pattern: AxisPattern, assembly: AssemblyChoice) -> list[Condition]:
+    """The non-general choices as the notation's assembly conditions (every branch).
 
-    ``relation`` is ∥, ⊥ (with a common direction) or @ (a common point).
+    Directions are named d, d2, … and points o, o2, … in the order of the
+    classes and groups; the axis of a class is its first axis.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
+    >>> stated_conditions(rps, AssemblyChoice(((0, "normal"), (1, "parallel")), ((0, "common"),)))
+    [Assembly(kind='perpendicular', target='d', axes=(1,), every=False, branches=()), \
+Assembly(kind='parallel', target='d2', axes=(2,), every=False, branches=()), \
+Assembly(kind='through', target='o', axes=(3, 4, 5), every=False, branches=())]
     """
     numbers = axis_numbers(pattern)
+    out = []
     directions = [(c, cond) for c, cond in assembly.directions if cond != "general"]
     for count, (c, condition) in enumerate(directions, start=1):
-        first = pattern.classes.index(c)
-        yield ((numbers[first],), "∥" if condition == "parallel" else "⊥",
-               "d" if count == 1 else f"d{count}", pattern.kinds[first])
+        out.append(Condition("parallel" if condition == "parallel" else "perpendicular",
+                             "d" if count == 1 else f"d{count}",
+                             (numbers[pattern.classes.index(c)],)))
     points = [g for g, cond in assembly.centres if cond == "common"]
     for count, g in enumerate(points, start=1):
-        yield (tuple(numbers[a] for a in pattern.concurrent[g]), "@",
-               "o" if count == 1 else f"o{count}", "R")
+        out.append(Condition("through", "o" if count == 1 else f"o{count}",
+                             tuple(numbers[a] for a in pattern.concurrent[g])))
+    return out
 
 
-def assembly_text(pattern, assembly: Assembly) -> str:
-    """The conditions in the notation's bracket form, e.g. ``[1⊥d, 4∥d2, 3,4,5@o]``."""
-    parts = [",".join(map(str, axes)) + relation + name
-             for axes, relation, name, _ in _stated_conditions(pattern, assembly)]
+def condition_text(condition: Condition) -> str:
+    """One condition as the notation writes it in a bracket: ``1⊥d``, ``3,4,5@o``."""
+    return ",".join(map(str, condition.axes)) + SYMBOL[condition.kind] + condition.target
+
+
+def assembly_text(pattern: AxisPattern, assembly: AssemblyChoice) -> str:
+    """The conditions in the notation's bracket form, e.g. ``[1⊥d, 4∥d2, 3,4,5@o]``.
+
+    In the order of :func:`stated_conditions` (the text also seeds the instances).
+    """
+    parts = [condition_text(c) for c in stated_conditions(pattern, assembly)]
     return f"[{', '.join(parts)}]" if parts else ""
 
 
-def assembly_words(pattern, assembly: Assembly) -> str:
+def assembly_words(pattern: AxisPattern, assembly: AssemblyChoice) -> str:
     """The conditions in words; ``general`` when there are none."""
+    numbers = axis_numbers(pattern)
     parts = []
-    for axes, relation, name, kind in _stated_conditions(pattern, assembly):
-        if relation == "@":
+    for condition in stated_conditions(pattern, assembly):
+        axes, name = condition.axes, condition.target
+        if condition.kind == "through":
             parts.append(f"axes {','.join(map(str, axes))} of every branch through one common "
                          f"point {name}")
         else:
-            parts.append(f"axis {axes[0]} ({kind}) of every branch {relation} one common "
-                         f"direction {name}")
+            kind = pattern.kinds[numbers.index(axes[0])]
+            parts.append(f"axis {axes[0]} ({kind}) of every branch {SYMBOL[condition.kind]} "
+                         f"one common direction {name}")
     return "; ".join(parts) if parts else "general: no relation between branches"
 
 
-def structure_notation(pattern, branches: int, assembly: Assembly) -> str:
+def structure_notation(pattern: AxisPattern, branches: int, assembly: AssemblyChoice) -> str:
     """``3-{-R∥R∥R-R∥R-}`` plus the assembly bracket."""
     text = structure_text(pattern)
     return f"{branches}-{{-{text}-}}" + assembly_text(pattern, assembly)
 
 
-def build_parallel_mechanism(pattern, branches: int, assembly: Assembly, seed: int,
-                             name: str = "mechanism", expected=None):
+def structure_value(pattern: AxisPattern, branches: int, assembly: AssemblyChoice) -> Structure:
+    """The notation's :class:`~gapoc.structure.Structure` of a symmetric mechanism.
+
+    What :func:`gapoc.notation.parse_structure` reads from
+    :func:`structure_notation` (the tests check it), built without the text.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
+    >>> s = structure_value(rps, 3, AssemblyChoice(((0, "normal"),), ((0, "general"),)))
+    >>> str(s)
+    '3-{-R-P-S-}[1⊥d]'
+    """
+    return Structure((pattern.as_branch(),) * branches,
+                     merge_conditions(stated_conditions(pattern, assembly), branches))
+
+
+def build_parallel_mechanism(pattern: AxisPattern, branches: int, assembly: AssemblyChoice,
+                             seed: int, name: str = "mechanism",
+                             expected=None) -> Mechanism | None:
     """A generic instance: ``branches`` copies of ``pattern`` placed as ``assembly`` says.
 
     ``expected`` are the branch's generic POC numbers (dim, rotations,
@@ -185,7 +237,7 @@ def build_parallel_mechanism(pattern, branches: int, assembly: Assembly, seed: i
     built = None
     for _ in range(_ASSEMBLY_ATTEMPTS):
         built = _draw_legs([pattern] * branches, rng, expected and [expected] * branches,
-                           lambda b: (directions, normal_to, common_point))
+                           lambda b: LegPlacement(directions, normal_to, common_point))
         if built is None:
             return None
         if not unstated_across_legs([pattern] * branches, built,
@@ -201,8 +253,17 @@ def build_parallel_mechanism(pattern, branches: int, assembly: Assembly, seed: i
 _ASSEMBLY_ATTEMPTS = 8
 
 
+class LegPlacement(NamedTuple):
+    """What the assembly fixes in one leg, as :func:`~gapoc.synth.instances.build_branch`
+    takes it: class -> direction, class -> a direction it is ⊥ to, group -> centre."""
+
+    directions: dict
+    normal_to: dict
+    centres: dict
+
+
 def _draw_legs(patterns, rng, expected, conditions):
-    """One leg per pattern; ``conditions(b)`` gives (directions, normal_to, centres)."""
+    """One leg per pattern; ``conditions(b)`` gives the :class:`LegPlacement` of leg b."""
     from .branches import branch_numbers
 
     built = []
@@ -278,7 +339,7 @@ def _legs_coincide(branches) -> bool:
 
 
 def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mechanism",
-                          assembly=None):
+                          assembly=None) -> Mechanism | None:
     """A generic instance with one leg per pattern.
 
     ``assembly`` is a :class:`gapoc.synth.mixed.MixedAssembly` (None:
@@ -301,7 +362,7 @@ def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mecha
         normal_to = {c: common_direction for c in classes} if direction == "normal" else {}
         centres = {g: common_point for g in range(len(patterns[b - 1].concurrent))} \
             if centre == "common" else {}
-        return fixed, normal_to, centres
+        return LegPlacement(fixed, normal_to, centres)
 
     built = None
     for _ in range(_ASSEMBLY_ATTEMPTS):

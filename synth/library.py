@@ -44,7 +44,7 @@ class Library:
     counts: dict
 
 
-def cache_directory():
+def cache_directory() -> str:
     return os.environ.get("GAPOC_CACHE") or os.path.join(os.path.expanduser("~"), ".cache",
                                                          "gapoc")
 

@@ -36,7 +36,8 @@ Examples
 >>> poc_class(branch_record("R.R.R.P|0.0.0.0|||")) == poc_class(branch_record("P.R.R.R|0.0.0.0|||"))
 True
 >>> poc_class(branch_record("R.R.R.P|0.0.0.0|||"))
-(4, (4, 1, 3, 3), '[t^3; r^1(∥a1)]', 1, 0)
+PocClass(freedom=4, numbers=(4, 1, 3, 3), text='[t^3; r^1(∥a1)]', rotation_classes=1, \
+concurrent_groups=0)
 >>> len(list(class_multisets(["x", "y", "z"], 3)))
 10
 """
@@ -46,38 +47,50 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from itertools import combinations_with_replacement
+from typing import NamedTuple
 
-from .assembly import CONDITION_RANK, Assembly, is_weaker, rotation_classes
-from .patterns import axis_numbers, parse_key, structure_text
+from gapoc.notation import Structure, format_structure
+from gapoc.structure import Assembly as Condition
+from gapoc.structure import merge_conditions
 
-__all__ = ["poc_class", "class_members", "class_multisets", "mixed_leg_sets", "leg_classes_text",
-           "MixedAssembly", "mixed_assembly_options", "is_weaker_mixed", "mixed_structure",
-           "mixed_assembly_symbols", "mixed_assembly_words"]
+from .assembly import CONDITION_RANK, AssemblyChoice, condition_text, is_weaker, rotation_classes
+from .patterns import axis_numbers, parse_key
+
+__all__ = ["PocClass", "poc_class", "class_members", "class_multisets", "mixed_leg_sets",
+           "leg_classes_text", "MixedAssembly", "mixed_assembly_options", "is_weaker_mixed",
+           "leg_conditions", "mixed_structure", "mixed_structure_value", "mixed_assembly_symbols",
+           "mixed_assembly_words"]
 
 _AXIS = re.compile(r"A\d+")
 
 
-def poc_class(record, pattern=None):
-    """``(freedom, numbers, text, rotation classes, concurrent groups)`` of a branch.
+class PocClass(NamedTuple):
+    """What a mixed mechanism's answer depends on in one leg (see the module docstring)."""
 
-    The text is the qualified POC with its axes renamed a1, a2, … in order;
-    the last two count what the mixed assembly conditions address.
-    """
+    freedom: int
+    numbers: tuple          # (dim, rotations, translations, translation_span)
+    text: str               # the qualified POC, its axes renamed a1, a2, … in order
+    rotation_classes: int   # what the mixed assembly conditions address
+    concurrent_groups: int
+
+
+def poc_class(record, pattern=None) -> PocClass:
+    """The :class:`PocClass` of a branch record (``pattern``: its pattern, if at hand)."""
     names = {}
 
     def rename(match):
         return names.setdefault(match.group(0), f"a{len(names) + 1}")
 
     pattern = pattern or parse_key(record.key)
-    return (record.freedom, record.numbers, _AXIS.sub(rename, record.text),
-            len(rotation_classes(pattern)), len(pattern.concurrent))
+    return PocClass(record.freedom, record.numbers, _AXIS.sub(rename, record.text),
+                    len(rotation_classes(pattern)), len(pattern.concurrent))
 
 
 def _simplicity(key):
     return len(parse_key(key).kinds), key
 
 
-def class_members(records, keys):
+def class_members(records, keys) -> dict:
     """``{class: [keys, simplest first]}`` (fewest joints, then key order)."""
     members = {}
     for key in keys:
@@ -85,7 +98,7 @@ def class_members(records, keys):
     return {c: sorted(ks, key=_simplicity) for c, ks in members.items()}
 
 
-def class_multisets(classes, n):
+def class_multisets(classes, n: int):
     """Every multiset of ``n`` classes, in the given order."""
     return combinations_with_replacement(classes, n)
 
@@ -101,16 +114,16 @@ def _legs(combo, members):
     return tuple(legs)
 
 
-def leg_classes_text(combo, members):
+def leg_classes_text(combo, members) -> str:
     """``3×[t^3; r^1(∥a1)] (167 types) + 1×[t^3; r^0] (8 types)``."""
     counts = {}
     for c in combo:
         counts[c] = counts.get(c, 0) + 1
-    return " + ".join(f"{k}×{c[2]} ({len(members[c])} type{'s' if len(members[c]) > 1 else ''})"
+    return " + ".join(f"{k}×{c.text} ({len(members[c])} type{'s' if len(members[c]) > 1 else ''})"
                       for c, k in counts.items())
 
 
-def mixed_leg_sets(records, keys, n, a, b):
+def mixed_leg_sets(records, keys, n: int, a: int, b: int) -> tuple[list, int]:
     """Representative leg sets of every class multiset that the dimension bound allows.
 
     Returns ``([(leg keys, leg classes text)], number of classes)``; the legs
@@ -120,7 +133,7 @@ def mixed_leg_sets(records, keys, n, a, b):
     order = sorted(members, key=lambda c: _simplicity(members[c][0]))
     sets = []
     for combo in class_multisets(order, n):
-        if sum(c[1][0] for c in combo) - 6 * (n - 1) > a + b:
+        if sum(c.numbers[0] for c in combo) - 6 * (n - 1) > a + b:
             continue
         legs = _legs(combo, members)
         if legs is not None:
@@ -130,7 +143,11 @@ def mixed_leg_sets(records, keys, n, a, b):
 
 @dataclass(frozen=True)
 class MixedAssembly:
-    """``direction``: general, normal or parallel; ``centre``: general or common."""
+    """One uniform choice for legs of different patterns (see the module docstring).
+
+    ``direction``: general, normal or parallel; ``centre``: general or common.
+    :func:`leg_conditions` gives the assembly conditions it states on each leg.
+    """
 
     direction: str = "general"
     centre: str = "general"
@@ -140,7 +157,7 @@ class MixedAssembly:
         return self.direction == "general" and self.centre == "general"
 
 
-def mixed_assembly_options(patterns):
+def mixed_assembly_options(patterns) -> list[MixedAssembly]:
     """The uniform conditions that apply to these legs, weakest first.
 
     >>> from gapoc.synth.patterns import parse_key
@@ -161,22 +178,30 @@ def is_weaker_mixed(a: MixedAssembly, b: MixedAssembly) -> bool:
     """Whether ``a`` asks strictly less than ``b`` (:func:`~gapoc.synth.assembly.is_weaker`
     on their one direction condition and one centre condition)."""
     def as_assembly(m):
-        return Assembly(((0, m.direction),), ((0, m.centre),))
+        return AssemblyChoice(((0, m.direction),), ((0, m.centre),))
 
     return is_weaker(as_assembly(a), as_assembly(b))
 
 
-def _leg_conditions(pattern, assembly):
-    """``[(axis numbers, symbol, name)]`` of one leg: ``((1,), "∥", "d")``, ``((3, 4, 5), "@", "o")``."""
+def leg_conditions(pattern, assembly: MixedAssembly, leg: int = 0) -> list[Condition]:
+    """The conditions of one leg (index ``leg``) as the notation's assembly conditions.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> [(c.kind, c.axes, c.target) for c in
+    ...  leg_conditions(parse_key("P.R.R.R|0.1.1.1|||"), MixedAssembly("parallel"))]
+    [('parallel', (2,), 'd')]
+    """
     numbers = axis_numbers(pattern)
     out = []
     if assembly.direction != "general":
-        symbol = "∥" if assembly.direction == "parallel" else "⊥"
+        kind = "parallel" if assembly.direction == "parallel" else "perpendicular"
         for c in rotation_classes(pattern):
-            out.append(((numbers[pattern.classes.index(c)],), symbol, "d"))
+            out.append(Condition(kind, "d", (numbers[pattern.classes.index(c)],),
+                                 branches=(leg,)))
     if assembly.centre == "common":
         for group in pattern.concurrent:
-            out.append((tuple(numbers[a] for a in group), "@", "o"))
+            out.append(Condition("through", "o", tuple(numbers[a] for a in group),
+                                 branches=(leg,)))
     return out
 
 
@@ -188,23 +213,29 @@ def mixed_structure(patterns, assembly: MixedAssembly) -> str:
     >>> mixed_structure(legs, MixedAssembly("parallel"))
     '2-{-R∥R∥R-P-; 1∥d}+{-P-R∥R∥R-; 2∥d}'
     """
-    from gapoc.notation import Assembly, Structure, format_structure, parse_structure
+    return format_structure(mixed_structure_value(patterns, assembly))
 
-    legs, conditions = [], []
-    kinds = {"∥": "parallel", "⊥": "perpendicular", "@": "through"}
-    for b, pattern in enumerate(patterns):
-        legs.append(parse_structure(structure_text(pattern)).branches[0])
-        conditions += [Assembly(kinds[symbol], name, axes, False, (b,))
-                       for axes, symbol, name in _leg_conditions(pattern, assembly)]
-    return format_structure(Structure(tuple(legs), tuple(conditions)))
+
+def mixed_structure_value(patterns, assembly: MixedAssembly) -> Structure:
+    """The notation's :class:`~gapoc.structure.Structure` of a mixed mechanism: each leg's
+    :meth:`~gapoc.axis_pattern.AxisPattern.as_branch` and the conditions of each leg.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.P.P|0.1.2|||")]
+    >>> mixed_structure_value(legs, MixedAssembly("normal")).assembly
+    (Assembly(kind='perpendicular', target='d', axes=(1,), every=False, branches=(0,)),)
+    """
+    legs = tuple(pattern.as_branch() for pattern in patterns)
+    conditions = [condition for b, pattern in enumerate(patterns)
+                  for condition in leg_conditions(pattern, assembly, b)]
+    return Structure(legs, merge_conditions(conditions, len(legs)))
 
 
 def mixed_assembly_symbols(patterns, assembly: MixedAssembly) -> str:
     """The conditions leg by leg, ``" | "`` between legs: ``1∥d | 1∥d | 2∥d``; empty if general."""
     if assembly.is_general:
         return ""
-    return " | ".join(", ".join(",".join(map(str, axes)) + symbol + name
-                                for axes, symbol, name in _leg_conditions(p, assembly)) or "-"
+    return " | ".join(", ".join(condition_text(c) for c in leg_conditions(p, assembly)) or "-"
                       for p in patterns)
 
 

@@ -11,12 +11,12 @@ with Pa pivots ⊥ R is an instance of ``R∥R-Pa-R; 4∥1``).
 Examples
 --------
 >>> from gapoc.synth.patterns import parse_key
->>> from gapoc.synth.assembly import Assembly
+>>> from gapoc.synth.assembly import AssemblyChoice
 >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
->>> known_name([rps] * 3, Assembly(((0, "normal"),), ((0, "general"),)), "1T2R")
+>>> known_name([rps] * 3, AssemblyChoice(((0, "normal"),), ((0, "general"),)), "1T2R")
 '3-RPS'
 >>> r_parallel_p = parse_key("R.P.R.R.R|0.0.1.2.3||2-3-4|")   # R∥P: not the 3-RPS
->>> known_name([r_parallel_p] * 3, Assembly(((0, "normal"),), ((0, "general"),)), "1T2R")
+>>> known_name([r_parallel_p] * 3, AssemblyChoice(((0, "normal"),), ((0, "general"),)), "1T2R")
 ''
 """
 

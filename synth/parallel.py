@@ -21,7 +21,7 @@ __all__ = ["run_tasks", "chunked", "BACKENDS"]
 BACKENDS = ("loky", "dask")
 
 
-def chunked(items, size):
+def chunked(items, size: int) -> list[list]:
     """Consecutive slices of ``items`` of at most ``size`` elements."""
     items = list(items)
     return [items[i:i + size] for i in range(0, len(items), size)]
@@ -50,11 +50,12 @@ def _progress(iterable, total, label, enabled, stream=None):
 
 
 def run_tasks(function, tasks, *, jobs: int = 1, backend: str = "loky", scheduler=None,
-              label: str = "", progress: bool = False):
+              label: str = "", progress: bool = False) -> list:
     """``[function(t) for t in tasks]``, maybe in parallel; order kept."""
     tasks = list(tasks)
     if backend not in BACKENDS:
-        raise GapocError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        raise GapocError(f"backend: unknown backend {backend!r}; choose one of "
+                         f"{', '.join(BACKENDS)}")
     if backend == "dask":
         return _run_dask(function, tasks, scheduler, label, progress)
     if jobs == 1 or len(tasks) <= 1:
@@ -73,11 +74,13 @@ def _run_dask(function, tasks, scheduler, label, progress):
         raise GapocError("the dask backend needs the 'distributed' package: "
                          "pip install 'gapoc[dask]'") from None
     if not scheduler:
-        raise GapocError("--backend dask needs --scheduler ADDRESS (e.g. tcp://127.0.0.1:8786)")
+        raise GapocError("scheduler: the dask backend needs a scheduler address "
+                         "(e.g. tcp://127.0.0.1:8786)")
     try:
         client = scheduler if hasattr(scheduler, "submit") else Client(scheduler, timeout=20)
     except (OSError, TimeoutError) as error:
-        raise GapocError(f"cannot reach the dask scheduler {scheduler}: {error}") from None
+        raise GapocError(f"scheduler: cannot reach the dask scheduler {scheduler}: "
+                         f"{error}") from None
     try:
         futures = client.map(function, tasks, pure=False)
         results = client.gather(futures)

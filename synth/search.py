@@ -28,15 +28,16 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
 
 from gapoc.analysis import analyze, choose_reference_point
 from gapoc.errors import GapocError
-import numpy as np
-
 from gapoc.floating import RANK_TOLERANCE, FloatSubspace
-from gapoc.mechanism import branch_pairs, twist
+from gapoc.mechanism import Mechanism, branch_pairs, twist
+from gapoc.rules.dof import dof_from_loops, loop_dimensions, platform_space
 from gapoc.subspace import Subspace
-from gapoc.rules.dof import loop_dimensions, platform_space
 
 from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
@@ -51,12 +52,46 @@ from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
-           "float_screen_numbers", "evaluate_assemblies", "verify_candidate", "CSV_FIELDS"]
+           "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
+           "AssemblyTask", "MixedTask", "VerifyTask", "CSV_FIELDS"]
 
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
               "assembly", "assembly_symbols", "platform_poc", "type", "dof", "xi",
               "over_constraints", "derived", "actuation", "coupling_degree", "known_mechanism",
               "leg_classes", "verified", "status", "reason", "mechanism_file")
+
+
+class AssemblyTask(NamedTuple):
+    """One branch key to assemble: ``n`` copies, target aTbR, the branch's POC numbers."""
+
+    key: str
+    a: int
+    b: int
+    n: int
+    allow_idle: bool
+    expected: tuple
+
+
+class MixedTask(NamedTuple):
+    """One mixed leg set to assemble (one key per leg) and the legs' POC numbers."""
+
+    keys: tuple
+    a: int
+    b: int
+    allow_idle: bool
+    expected: tuple
+
+
+class VerifyTask(NamedTuple):
+    """One accepted candidate to verify: a key (symmetric) or keys (mixed) and its choice."""
+
+    key: object           # str, or a tuple of str for a mixed mechanism
+    assembly: object      # AssemblyChoice, or MixedAssembly for a mixed mechanism
+    a: int
+    b: int
+    n: int
+    allow_idle: bool
+    expected: tuple
 
 
 @dataclass
@@ -69,7 +104,7 @@ class SynthesisResult:
     seconds: dict = field(default_factory=dict)      # wall time of each stage
 
 
-def mechanism_numbers(mechanism, span=Subspace.span):
+def mechanism_numbers(mechanism: Mechanism, span=Subspace.span) -> dict:
     """POC numbers and DOF of a mechanism at its own pose (generic o′).
 
     Exact by default (any subspace type with ``span`` works); assemblies are
@@ -81,9 +116,9 @@ def mechanism_numbers(mechanism, span=Subspace.span):
     platform = platform_space(spaces)
     xi = loop_dimensions(spaces)
     rotations = platform.project((0, 1, 2)).dim
-    dof = sum(b.freedom for b in mechanism.branches) - sum(xi)
+    mobility = dof_from_loops([b.freedom for b in mechanism.branches], xi)
     return {"dim": platform.dim, "rotations": rotations,
-            "translations": platform.dim - rotations, "dof": dof, "xi": xi}
+            "translations": platform.dim - rotations, "dof": mobility, "xi": xi}
 
 
 def _accepts(numbers, a, b, allow_idle):
@@ -92,7 +127,7 @@ def _accepts(numbers, a, b, allow_idle):
     return numbers["dof"] == a + b or (allow_idle and numbers["dof"] > a + b)
 
 
-def float_screen_numbers(mechanism):
+def float_screen_numbers(mechanism: Mechanism) -> dict:
     """The same numbers as :func:`mechanism_numbers`, fast, in floats.
 
     One loop-closure matrix: its null space is the mechanism's motion (its
@@ -184,8 +219,8 @@ def _second_opinion(build, a, b, allow_idle):
     return votes == [True, True]
 
 
-def evaluate_assemblies(task):
-    """Accepted minimal assemblies of one branch key: ``(key, [Assembly...], evaluated)``."""
+def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
+    """Accepted minimal assemblies of one branch key: ``(key, [AssemblyChoice...], evaluated)``."""
     key, a, b, n, allow_idle, expected = task
     pattern = parse_key(key)
     options = sorted(assembly_options(pattern, prismatic=a < 3),
@@ -221,7 +256,7 @@ def _mixed_seed(keys, assembly=None, salt=0):
     return instance_seed(text, salt)
 
 
-def evaluate_mixed(task):
+def evaluate_mixed(task: MixedTask) -> tuple[tuple, list]:
     """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``."""
     keys, a, b, allow_idle, expected = task
     patterns = [parse_key(k) for k in keys]
@@ -252,7 +287,7 @@ def _build_candidate(key, assembly, n, expected):
     return mechanism, structure, [pattern] * n
 
 
-def verify_candidate(task):
+def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     """Build the row of one accepted candidate: full-cycle analysis decides.
 
     ``key`` is a pattern key (a symmetric mechanism under ``assembly``) or a
@@ -310,7 +345,7 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
     """Accepted mixed leg sets (one per class multiset, general assembly) and the counts."""
     leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
     described = dict(leg_sets)
-    tasks = [(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys))
+    tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys))
              for keys, _ in leg_sets]
     results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
     accepted = [(keys, option) for chunk in results for keys, options in chunk
@@ -319,7 +354,7 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
                                  "mixed_accepted": len(accepted)}
 
 
-def branch_candidates(library, a, b):
+def branch_candidates(library, a: int, b: int) -> list[str]:
     """Kept branch keys that can contain aTbR: at least ``a`` translations and ``b``
     rotations, and dim < 6 unless the target is 6-dimensional (a 6-dimensional
     branch constrains nothing)."""
@@ -341,16 +376,16 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     """
     a, b = parse_target(target)
     if not 1 <= max_joints <= 6:
-        raise GapocError(f"--max-joints must be between 1 and 6, got {max_joints}")
+        raise GapocError(f"max_joints must be between 1 and 6, got {max_joints}")
     n = default_branch_count(a, b) if branches is None else branches
     if n < 2:
-        raise GapocError(f"--branches must be at least 2 for a parallel mechanism, got {n}")
+        raise GapocError(f"branches must be at least 2 for a parallel mechanism, got {n}")
     if jobs < 1:
-        raise GapocError(f"--jobs must be at least 1, got {jobs}")
+        raise GapocError(f"jobs must be at least 1, got {jobs}")
     unknown = [j for j in joint_types if j not in ("R", "P", "Pa", "H")]
     if unknown or not joint_types:
-        raise GapocError(f"--joints: unknown joint type(s) {', '.join(unknown) or '(none given)'}; "
-                         f"choose among R, P, Pa, H")
+        raise GapocError(f"joint_types: unknown joint type(s) "
+                         f"{', '.join(unknown) or '(none given)'}; choose among R, P, Pa, H")
     clock = [time.perf_counter()]
 
     def lap():
@@ -363,7 +398,8 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                             scheduler=scheduler, progress=progress, cache=cache)
     seconds = {"library": lap()}
     candidates = branch_candidates(library, a, b)
-    tasks = [(k, a, b, n, allow_idle, library.records[k].numbers) for k in candidates]
+    tasks = [AssemblyTask(k, a, b, n, allow_idle, library.records[k].numbers)
+             for k in candidates]
     chunks = chunked(tasks, 16)
     evaluated = run_tasks(_evaluate_chunk, chunks, jobs=jobs, backend=backend,
                           scheduler=scheduler, label="assemblies", progress=progress)
@@ -371,7 +407,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                 for option in options]
     assemblies_tried = sum(count for chunk in evaluated for _, _, count in chunk)
     seconds["assemblies"] = lap()
-    verify_tasks = [(key, option, a, b, n, allow_idle, library.records[key].numbers)
+    verify_tasks = [VerifyTask(key, option, a, b, n, allow_idle, library.records[key].numbers)
                     for key, option in accepted]
     mixed_counts, leg_classes = {}, {}
     if mixed:
@@ -383,8 +419,8 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                                                                   allow_idle, run)
         for keys, option in mixed_sets:
             accepted.append((keys, option))
-            verify_tasks.append((keys, option, a, b, n, allow_idle,
-                                 tuple(library.records[k].numbers for k in keys)))
+            verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
+                                           tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
     results = run_tasks(_verify_chunk, chunked(verify_tasks, 4), jobs=jobs, backend=backend,
                         scheduler=scheduler, label="verification", progress=progress)

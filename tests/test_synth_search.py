@@ -17,8 +17,9 @@ import pytest
 from gapoc.analysis import analyze
 from gapoc.errors import GapocError, TargetError
 from gapoc.mechanism_file import load_mechanism
+from gapoc.notation import parse_structure
 from gapoc.synth.assembly import (assembly_options, assembly_text, build_parallel_mechanism,
-                                  is_weaker)
+                                  is_weaker, structure_notation, structure_value)
 from gapoc.synth.branches import instance_seed
 from gapoc.synth.output import write_outputs
 from gapoc.synth.patterns import parse_key
@@ -131,6 +132,19 @@ def test_is_weaker_is_a_strict_order():
     assert all(is_weaker(general, o) for o in options if o is not general)
 
 
+@pytest.mark.parametrize("key", ["R.P.R.R.R|0.1.2.3.4||2-3-4|", "R.R.Pa.R|0.0.1.0|0-1||",
+                                 "R.R.P.R.R|0.1.2.1.0||0-1,3-4|", "R.R.R.R.P|0.0.1.1.1|||",
+                                 "P.R.P.R|0.1.1.2|||1-2"])
+def test_structure_text_reads_back_as_the_structure_value(key):
+    """Two ways to a row's structure: printed by the synthesiser and read by the notation,
+    or built as the notation's value directly; for every assembly of the vocabulary."""
+    pattern = parse_key(key)
+    for option in assembly_options(pattern):
+        for n in (2, 3):
+            text = structure_notation(pattern, n, option)
+            assert parse_structure(text) == structure_value(pattern, n, option), text
+
+
 def test_four_branches(synthesis):
     result = synthesis("1T0R", max_joints=2, branches=4)
     assert result.rows
@@ -140,16 +154,21 @@ def test_four_branches(synthesis):
         assert row["type"] == "1T0R" and row["dof"] == 1 and row["verified"] is True
 
 
-@pytest.mark.parametrize("options", [
-    {"max_joints": 7}, {"max_joints": 0}, {"branches": 1}, {"jobs": 0},
-    {"joint_types": ("R", "Q")}, {"joint_types": ()}, {"backend": "spark"},
-    {"backend": "dask"},                          # no scheduler
+@pytest.mark.parametrize("options, parameter", [
+    ({"max_joints": 7}, "max_joints"), ({"max_joints": 0}, "max_joints"),
+    ({"branches": 1}, "branches"), ({"jobs": 0}, "jobs"),
+    ({"joint_types": ("R", "Q")}, "joint_types"), ({"joint_types": ()}, "joint_types"),
+    ({"backend": "spark"}, "backend"),
+    ({"backend": "dask"}, "scheduler"),           # no scheduler
 ])
-def test_invalid_options_raise(options, synth_cache):
+def test_invalid_options_raise_naming_the_parameter(options, parameter, synth_cache):
+    """A library error names the parameter (the CLI translates it to its flag), never a flag."""
     options = {"max_joints": 2, **options}
     with pytest.raises(GapocError) as info:
         synthesize("1T0R", cache=False, **options)
-    assert str(info.value)
+    message = str(info.value)
+    assert message.startswith(f"{parameter} must") or message.startswith(f"{parameter}:")
+    assert "--" not in message
 
 
 @pytest.mark.parametrize("target", ["4T0R", "0T0R", "3T", "xyz", "", "3T4R"])
@@ -191,10 +210,10 @@ def test_a_special_instance_is_outvoted():
     """2-{-P∥U-P-}[1∥d] once passed as 2T0R: its first instance has the legs' last P
     directions in one plane with d, which the assembly does not state."""
     from gapoc.synth import search
-    from gapoc.synth.assembly import Assembly
+    from gapoc.synth.assembly import AssemblyChoice
 
     key = "P.R.R.P|0.0.1.2||1-2|"
-    option = Assembly(((0, "parallel"), (1, "general"), (2, "general")), ((0, "general"),))
+    option = AssemblyChoice(((0, "parallel"), (1, "general"), (2, "general")), ((0, "general"),))
     pattern = parse_key(key)
     first = build_parallel_mechanism(pattern, 2, option, search._seed(key, option))
     assert search._accepts_mechanism(first, 2, 0, False)           # the special instance
