@@ -18,7 +18,7 @@ from .errors import GapocError
 
 __all__ = ["main", "flag_message"]
 
-_ANALYZE_FLAGS = {"reference_point": "--reference-point"}
+_ANALYZE_FLAGS = {"reference_point": "--reference-point", "plot": "--plot"}
 
 
 def flag_message(error: Exception, flags: Mapping[str, str]) -> str:
@@ -59,7 +59,9 @@ def main():
               help="Also print the symbolic derivation (joint vectors, outer and shuffle products).")
 @click.option("--reference-point", metavar="X,Y,Z",
               help="The reference point o′ on the output link (default: the file's, or a generic one).")
-def analyze(mechanism, as_json, derive, reference_point):
+@click.option("--plot", metavar="FILE.svg",
+              help="Also draw the mechanism (a kinematic sketch) into this SVG file.")
+def analyze(mechanism, as_json, derive, reference_point, plot):
     """What motion does MECHANISM have?
 
     MECHANISM is a gapoc.mechanism/1 file, a catalogue name (delta, 3-RPS, ...)
@@ -75,6 +77,13 @@ def analyze(mechanism, as_json, derive, reference_point):
             from .derive import format_derivation
 
             text = format_derivation(api.derive(model, reference_point=reference_point))
+        if plot is not None:
+            from .sketch import write_sketch
+
+            if not plot.lower().endswith(".svg"):
+                raise GapocError(f"plot: a sketch is an SVG file; give a name ending in .svg, "
+                                 f"got {plot!r}")
+            write_sketch(model, plot, title=model.name)
     except GapocError as error:
         fail(error)
     if as_json:

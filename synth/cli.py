@@ -15,7 +15,9 @@ __all__ = ["synthesize"]
 #: library parameter -> command-line flag, for error messages
 FLAGS = {"max_joints": "--max-joints", "branches": "--branches", "jobs": "--jobs",
          "joint_types": "--joints", "scheduler": "--scheduler", "backend": "--backend",
-         "target": "--target", "max_perpendicular": "--max-perpendicular"}
+         "target": "--target", "max_perpendicular": "--max-perpendicular", "sort": "--sort",
+         "max_joints_per_leg": "--max-joints-per-leg",
+         "max_over_constraints": "--max-over-constraints", "max_kappa": "--max-kappa"}
 
 
 def _target_texts(targets, targets_file) -> list:
@@ -63,16 +65,35 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
 @click.option("--no-cache", is_flag=True, help="Recompute the branch library.")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
+@click.option("--sort", metavar="COLUMN",
+              help="Order the CSV and the page by this column (default: the practical score).")
+@click.option("--max-joints-per-leg", type=int, metavar="N",
+              help="Only rows whose longest leg has at most N one-freedom joints.")
+@click.option("--max-over-constraints", type=int, metavar="N",
+              help="Only rows with at most N over-constraints.")
+@click.option("--max-kappa", type=int, metavar="N", help="Only rows with coupling degree κ ≤ N.")
+@click.option("--base-actuated", is_flag=True,
+              help="Only rows whose actuators are all the first joint of their leg.")
+@click.option("--no-parallelogram", is_flag=True, help="Only rows without a Pa joint.")
+@click.option("--no-page", is_flag=True, help="Do not write index.html and sketches/.")
 def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helical, joint_types,
                allow_redundant, allow_idle, mixed, keep_rejected, jobs, backend, scheduler, no_cache,
-               quiet):
-    """Which mechanisms have this motion?  Writes OUT/catalogue.csv and OUT/mechanisms/."""
+               quiet, sort, max_joints_per_leg, max_over_constraints, max_kappa, base_actuated,
+               no_parallelogram, no_page):
+    """Which mechanisms have this motion?  Writes OUT/catalogue.csv, OUT/mechanisms/ and the
+    page OUT/index.html with OUT/sketches/."""
     from .api import synthesize as run
+    from .ranking import check_filters, check_sort
 
+    filters = {"max_joints_per_leg": max_joints_per_leg,
+               "max_over_constraints": max_over_constraints, "max_kappa": max_kappa,
+               "base_actuated_only": base_actuated, "no_parallelogram": no_parallelogram}
     progress = sys.stderr.isatty() and not quiet
     if jobs is None:
         jobs = os.cpu_count() or 1
     try:
+        check_sort(sort)
+        check_filters(**filters)
         texts = _target_texts(targets, targets_file)
         if backend == "dask" and not scheduler:
             raise GapocError("--backend dask needs --scheduler ADDRESS")
@@ -82,9 +103,11 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
                         cache=not no_cache,
                         joint_types=tuple(j.strip() for j in joint_types.split(",")
                                           if j.strip()))
-        catalogue.write(out_dir, keep_rejected=keep_rejected)
+        catalogue.write(out_dir, keep_rejected=keep_rejected, sort=sort, filters=filters,
+                        page=not no_page, jobs=jobs)
     except GapocError as error:
         fail(error, FLAGS)
     if not quiet:
         click.echo(catalogue.summary())
-        click.echo(f"wrote {out_dir}/catalogue.csv and {out_dir}/mechanisms/")
+        page = "" if no_page else f", {out_dir}/index.html"
+        click.echo(f"wrote {out_dir}/catalogue.csv, {out_dir}/mechanisms/{page}")

@@ -27,7 +27,7 @@ from gapoc.catalogue.csv_io import catalogue_text
 from gapoc.errors import GapocError
 from gapoc.mechanism_file import dumps_mechanism, write_atomically
 
-from .ranking import check_filters, filter_rows, rank_result, sort_rows
+from .ranking import check_filters, check_sort, filter_rows, rank_result, sort_rows
 from .search import CSV_FIELDS
 
 __all__ = ["write_outputs", "summary_table", "OUTPUT_FIELDS", "FILTERS"]
@@ -105,7 +105,7 @@ def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | 
         raise GapocError(f"filters: unknown filter {', '.join(unknown)}; the filters are "
                          f"{', '.join(FILTERS)}")
     check_filters(**filters)
-    sort_rows([], sort)
+    check_sort(sort)
     ranked = [rank_result(result) for result in results]
     rows, mechanisms = [], {}
     for result in ranked:

@@ -46,7 +46,7 @@ from gapoc.mechanism import JOINT_FREEDOM
 
 __all__ = ["family", "leg_joints", "joints_per_leg", "parallelograms", "actuator_distance",
            "base_actuated", "score", "RANK_FIELDS", "SORT_COLUMNS", "ranked_row", "sort_rows",
-           "filter_rows", "check_filters", "rank_result"]
+           "filter_rows", "check_filters", "check_sort", "rank_result"]
 
 #: the columns ranking adds to a row
 RANK_FIELDS = ("family", "joints_per_leg", "score")
@@ -158,6 +158,13 @@ def _key_value(value):
     return (1, 0, text)
 
 
+def check_sort(column) -> None:
+    """Refuse a column :func:`sort_rows` cannot order by (``None``: the score)."""
+    if column is not None and column not in SORT_COLUMNS:
+        raise GapocError(f"sort: unknown column {column!r}; choose among "
+                         f"{', '.join(SORT_COLUMNS)}")
+
+
 def sort_rows(rows, column: str | None = None):
     """The rows in catalogue order: by ``column`` first when given, then by score,
     joints per leg and structure.  Rows get the :data:`RANK_FIELDS` on the way.
@@ -174,9 +181,7 @@ def sort_rows(rows, column: str | None = None):
     ...
     gapoc.errors.GapocError: sort: unknown column 'colour'; choose among score, family, ...
     """
-    if column is not None and column not in SORT_COLUMNS:
-        raise GapocError(f"sort: unknown column {column!r}; choose among "
-                         f"{', '.join(SORT_COLUMNS)}")
+    check_sort(column)
     ranked = [ranked_row(r) for r in rows]
 
     def key(row):
