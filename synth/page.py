@@ -2,7 +2,9 @@
 
 The page is self-contained and works offline (its style and script are
 inline, nothing is loaded from the network); each row's sketch is the file
-``sketches/<id>.svg``, loaded lazily as the row scrolls into view.  It shows
+``sketches/<id>.svg``, loaded by the script as its row comes near the view
+(an ``IntersectionObserver``: the browser's own ``loading=lazy`` is not
+honoured everywhere, and loading 1 200 drawings at once takes a minute).  It shows
 
 * a summary: the counts of every synthesis stage, rows per family and per
   leg length;
@@ -74,7 +76,7 @@ tr.family th{background:#f4f6f7;border-top:2px solid #aab7b8;font-weight:600}
 tr.row td{border-top:1px solid #e5e8e8}
 code{font:13px ui-monospace,monospace;background:#f8f9f9;padding:1px 3px}
 .poc{font-size:12px;color:#444;max-width:30em}
-.sketch img{width:220px;height:auto;background:#fff}
+.sketch img{width:260px;height:auto;background:#fff}
 #filters{position:sticky;top:0;background:#fff;padding:.5em 0;border-bottom:1px solid #ccc}
 #filters label{margin-right:1em;white-space:nowrap}#filters input[type=number]{width:4em}
 details{margin:.3em 0}.fams{columns:3}
@@ -95,7 +97,7 @@ function read(){
   for(const f of fields){const el=$('f-'+f);if(!el||!p.has(f))continue;
     if(el.type==='checkbox')el.checked=p.get(f)!=='0';else el.value=p.get(f);}
   if(p.has('sort'))state.sort=p.get('sort');state.desc=p.get('desc')==='1';
-  if(p.get('eager')==='1')rows.forEach(r=>{const i=r.querySelector('img');if(i)i.loading='eager';});
+  state.eager=p.get('eager')==='1';
 }
 function write(){
   const p=new URLSearchParams();
@@ -132,7 +134,7 @@ function apply(){
   for(const h of Object.values(heads))h.hidden=true;
   for(const f of groups){const h=heads[f];
     if(group&&h){const n=byFam[f].filter(r=>!r.hidden).length;h.hidden=n===0;
-      h.querySelector('.n').textContent=n;frag.appendChild(h);}
+      h.querySelector('.n').textContent=n+(n===1?' row':' rows');frag.appendChild(h);}
     for(const r of byFam[f])frag.appendChild(r);}
   for(const h of Object.values(heads))if(!group)frag.appendChild(h);
   body.appendChild(frag);
@@ -145,10 +147,14 @@ document.querySelectorAll('#catalogue th[data-sort]').forEach(th=>th.addEventLis
   apply();write();}));
 document.querySelectorAll('#filters input,#filters select').forEach(el=>
   el.addEventListener('input',()=>{apply();write();}));
-rows.forEach(r=>{const i=r.querySelector('img');if(!i)return;
-  const mark=()=>{i.dataset.drawn=i.naturalWidth;};if(i.complete&&i.naturalWidth)mark();
-  else i.addEventListener('load',mark);});
 read();apply();
+const show=i=>{if(!i.getAttribute('src'))i.src=i.dataset.src;};
+const io=!state.eager&&'IntersectionObserver' in window?new IntersectionObserver(es=>{
+  for(const e of es)if(e.isIntersecting){show(e.target);io.unobserve(e.target);}},
+  {rootMargin:'1500px'}):null;
+rows.forEach(r=>{const i=r.querySelector('img');if(!i)return;
+  i.addEventListener('load',()=>{i.dataset.drawn=i.naturalWidth;});
+  if(io)io.observe(i);else show(i);});
 document.body.dataset.renderMs=Math.round(performance.now()-t0);
 document.body.dataset.ready='1';
 })();
@@ -216,8 +222,8 @@ def _row_html(order, row, families, size, inactive) -> str:
     data = " ".join(f'data-{k}="{_e(v)}"' for k, v in attrs.items())
     sketch = ""
     if size is not None:
-        sketch = (f'<a href="sketches/{_e(row["id"])}.svg"><img loading="lazy" decoding="async" '
-                  f'src="sketches/{_e(row["id"])}.svg" width="220" height="{size}" '
+        sketch = (f'<a href="sketches/{_e(row["id"])}.svg"><img data-src="sketches/'
+                  f'{_e(row["id"])}.svg" width="260" height="{size}" '
                   f'alt="sketch of {_e(row["id"])}"></a>')
     status = "" if row.get("status", "accepted") == "accepted" else \
         f"<br><b>{_e(row.get('status'))}</b>: {_e(row.get('reason'))}"
@@ -253,8 +259,8 @@ def page_html(rows, summaries, sketches=None) -> str:
     sizes = {}
     for row_id, svg in sketches.items():
         match = _SIZE.search(svg)
-        sizes[row_id] = round(220 * float(match.group(2)) / float(match.group(1))) if match \
-            else 220
+        sizes[row_id] = round(260 * float(match.group(2)) / float(match.group(1))) if match \
+            else 260
     columns = [("", None), ("id", "id"), ("structure", "structure"),
                ("joints per leg", "joints"), ("DOF", "dof"), ("over-constraints", "oc"),
                ("κ", "kappa")] + ([("inactive joints", "inactive")] if inactive else []) + \
@@ -265,7 +271,7 @@ def page_html(rows, summaries, sketches=None) -> str:
     body = []
     for key, name in heads.items():
         body.append(f'<tr class="family" data-family="{key}"><th colspan="{width}">family '
-                    f'<code>{_e(name)}</code> · <span class="n"></span> rows</th></tr>')
+                    f'<code>{_e(name)}</code> · <span class="n"></span></th></tr>')
     body += [_row_html(k, row, families, sizes.get(row["id"]), inactive)
              for k, row in enumerate(rows)]
     targets = [t for t, _ in summaries]

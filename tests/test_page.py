@@ -182,6 +182,13 @@ def test_every_sketch_has_a_drawing(browser, site, csv_rows):
         assert len(shapes) > 4, row["id"]
 
 
+def test_sketches_load_as_their_rows_come_near_the_view(browser, site, csv_rows):
+    dom = _dom(browser, site)
+    drawn = [r["id"] for r in dom.rows if r["drawn"] and int(r["drawn"]) > 0]
+    assert drawn and len(drawn) < len(csv_rows) / 2        # the first rows, not all
+    assert set(drawn) <= {r["id"] for r in dom.rows[:len(drawn) + 10]}
+
+
 def test_the_page_is_offline_and_small(site, csv_rows):
     text = (site / "index.html").read_text(encoding="utf-8")
     assert "<link" not in text and "src=\"http" not in text and "src=http" not in text
