@@ -22,7 +22,8 @@ from gapoc.synth.assembly import build_mixed_mechanism
 from gapoc.synth.branches import instance_seed
 from gapoc.synth.library import build_library
 from gapoc.synth.mixed import (MixedAssembly, class_members, is_weaker_mixed,
-                               mixed_assembly_options, mixed_leg_sets, mixed_structure, poc_class)
+                               mixed_assembly_options, mixed_leg_sets, mixed_structure,
+                               mixed_structure_value, poc_class)
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.search import branch_candidates, mechanism_numbers
 
@@ -177,4 +178,5 @@ def test_mixed_structure_round_trips():
     text = mixed_structure(legs, MixedAssembly("parallel"))
     assert text == "2-{-R∥R∥R-P-; 1∥d}+{-P-R∥R∥R-; 2∥d}"
     assert str(parse_structure(text)) == text
+    assert parse_structure(text) == mixed_structure_value(legs, MixedAssembly("parallel"))
     assert mixed_structure(legs, MixedAssembly()) == "2-{-R∥R∥R-P-}+{-P-R∥R∥R-}"
