@@ -112,6 +112,14 @@ def test_a_stated_set_that_forces_another_relation_is_not_a_type():
     assert enumeration.leg_screen(closed, 1, 1) == ""
 
 
+def test_a_leg_with_fewer_translations_at_its_own_generic_pose_still_serves():
+    # R-R-P-R; 4∥1 is 1T3R at a generic pose of its own, but in a planar PM R2 stays still
+    leg = geometry.LegType(("R", "R", "P", "R"), (0, 1, 2, 0), frozenset({(0, 2)}), ())
+    assert enumeration.leg_screen(leg, 2, 1) == ""
+    v, wanted = _verdict(leg, geometry.Assembly(0, frozenset({2}), frozenset()))
+    assert (v.type, v.dof, v.agreed, v.kept) == ("2T1R", 3, True, wanted)
+
+
 def test_a_relation_the_motion_breaks_is_not_kept():
     # P-R-P with P1 ∥ P3 at home: the R turns P3 away, and every leg is singular at home
     leg = geometry.LegType(("P", "R", "P"), (0, 1, 0), frozenset({(0, 1)}), ())

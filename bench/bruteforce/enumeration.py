@@ -6,7 +6,8 @@ up to ``max_joints`` R/P joints:
 1. every leg type of :func:`geometry.leg_types` whose generic instance shows exactly
    the stated in-leg relations (a stated set that forces another relation is the
    stronger type, enumerated on its own) and whose serial motion at a random pose has
-   full rank, at least ``b`` rotations and at least ``a`` translations;
+   full rank and at least ``b`` rotations (both bounds hold at every pose; the
+   translations do not: a leg can have more at the special poses a PM keeps it in);
 2. every assembly of :func:`geometry.assemblies`: an exact instance of ``n`` legs, each
    drawn afresh, must show exactly the stated atoms, and no leg may be singular at home
    (up to four draws: small random integers meet accidents);
@@ -22,8 +23,8 @@ Results are plain dicts (JSON-ready) and cached in ``$BRUTEFORCE_CACHE`` (defaul
 Examples
 --------
 >>> rows = enumerate_rows("1T0R", max_joints=1, n_legs=2, cache=False)  # 2 general P's: rigid
->>> [(r["text"], r["valid"]) for r in rows if not r["screened"]]
-[('P [1∥d]', True)]
+>>> [(r["text"], r["valid"], r["reason"]) for r in rows if not r["screened"]]
+[('R [1∥d, 1@o]', False, '0T1R, DOF 1'), ('P [1∥d]', True, '')]
 """
 
 from __future__ import annotations
@@ -105,17 +106,21 @@ def leg_screen(leg_type, a: int, b: int) -> str:
     >>> t = geometry.LegType(("P", "P"), (0, 1), frozenset(), ())
     >>> leg_screen(t, 2, 0), leg_screen(t, 2, 1)
     ('', 'rotations 0 < 1')
+    >>> leg_screen(geometry.LegType(("R", "R", "P", "R"), (0, 1, 2, 0), frozenset({(0, 2)}), ()),
+    ...            2, 1)       # 1T3R at a generic pose, planar when R2 stays still
+    ''
     """
     leg = _leg_instance(leg_type)
     if leg is None:
         return "forces an unstated relation"
-    dim, rot, trans = motion.serial_numbers(leg)
-    if dim < len(leg):
+    dim, rot, _ = motion.serial_numbers(leg)
+    if dim < len(leg):       # then singular at every pose: an idle motion in any PM
         return f"rank-degenerate ({dim} < {len(leg)})"
-    if rot < b:
+    if rot < b:              # the rank of the rotations is largest at a generic pose
         return f"rotations {rot} < {b}"
-    if trans < a:
-        return f"translations {trans} < {a}"
+    # no screen on the translations: dim − rotations of a subspace can exceed that of
+    # the leg at a generic pose (R∥R-P-R; 4∥1 in a planar PM keeps R2 still, and there
+    # the leg has two translations, one more than at a generic pose of its own)
     return ""
 
 
