@@ -12,7 +12,8 @@ from gapoc.catalogue.csv_io import (REQUIRED_FIELDS, catalogue_text, read_catalo
                                     write_catalogue)
 from gapoc.errors import GapocError
 from gapoc.synth.output import write_outputs
-from gapoc.synth.search import CSV_FIELDS
+from gapoc.synth.output import OUTPUT_FIELDS as CSV_FIELDS
+from gapoc.synth.ranking import rank_result
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
@@ -86,8 +87,9 @@ def test_synthesised_catalogue_has_every_required_column(synthesis, tmp_path):
     assert header == list(CSV_FIELDS)
     assert [f for f in SPEC_COLUMNS if f not in header] == []
     rows = read_catalogue(tmp_path / "catalogue.csv")
-    assert len(rows) == len(result.rows)
-    for row, original in zip(rows, result.rows):
+    ranked = rank_result(result)                   # the files are in catalogue order
+    assert len(rows) == len(result.rows) == len(ranked.rows)
+    for row, original in zip(rows, ranked.rows):
         assert row["id"] == original["id"] and row["structure"] == original["structure"]
         assert row["verified"] == "true" and row["dof"] == str(original["dof"])
         assert all(row[f] != "" for f in ("id", "target", "structure", "type", "dof",

@@ -91,7 +91,8 @@ def test_rerun_gives_the_same_bytes_and_no_temporary_files(jobs_runs, cli_env):
     assert done.stdout == ""                       # --quiet
     assert folder_bytes(out) == before             # the stale file of another run is gone
     assert not leftovers(out)
-    assert sorted(p.name for p in out.iterdir()) == ["catalogue.csv", "mechanisms"]
+    assert sorted(p.name for p in out.iterdir()) == ["catalogue.csv", "index.html", "mechanisms",
+                                                    "sketches"]
 
 
 def test_dask_backend_gives_the_same_rows(synthesis, synth_cache):
