@@ -162,14 +162,14 @@ def build_mechanism(structure, *, seed: int = 0, name: str | None = None) -> Mec
 def derive(mechanism: MechanismLike, *, reference_point=None):
     """The symbolic derivation (joint vectors, outer and shuffle products) of a mechanism.
 
-    Returns a :class:`gapoc.derive.Derivation`; ``gapoc.derive.format_derivation``
+    Returns a :class:`gapoc.derivation.Derivation`; ``gapoc.derivation.format_derivation``
     prints it as ``gapoc analyze --derive`` does.
 
     >>> derivation = derive("R∥R∥R")
     >>> derivation.platform.generic.type
     '2T1R'
     """
-    from .derive import derive as run_derivation
+    from .derivation import derive as run_derivation
 
     return run_derivation(load(mechanism), _point(reference_point))
 

@@ -74,7 +74,7 @@ def analyze(mechanism, as_json, derive, reference_point, plot):
         report = api.analyze(model, reference_point=reference_point)
         text = None
         if derive:
-            from .derive import format_derivation
+            from .derivation import format_derivation
 
             text = format_derivation(api.derive(model, reference_point=reference_point))
         if plot is not None:

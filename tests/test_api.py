@@ -191,3 +191,16 @@ def test_notation_is_not_captured_by_a_catalogue_alias(text, name):
 
 def test_a_general_chain_is_analysed_as_written():
     assert gapoc.analyze("R-R-R").platform.type != gapoc.analyze("RRR").platform.type
+
+
+def test_api_names_stay_functions_after_every_module_is_imported():
+    # a submodule named like an API function would replace it on first import
+    import importlib
+    import pkgutil
+
+    for info in pkgutil.walk_packages(gapoc.__path__, "gapoc."):
+        importlib.import_module(info.name)
+    for name in ("analyze", "load", "derive", "parse_structure", "build_mechanism",
+                 "synthesize"):
+        assert callable(getattr(gapoc, name)) and not isinstance(getattr(gapoc, name),
+                                                                 type(gapoc)), name

@@ -1,4 +1,4 @@
-"""The symbolic derivation (gapoc.derive) against the exact numeric engine.
+"""The symbolic derivation (gapoc.derivation) against the exact numeric engine.
 
 Two independent ways to the same subspaces: the sympy products with o′ = (x, y, z),
 substituted at a point, and the exact rational twists, joins and meets at that point.
@@ -13,7 +13,7 @@ import sympy
 
 from gapoc.analysis import analyze
 from gapoc.blade import blade_vectors, join, meet, vector_blade, outer_all
-from gapoc.derive import SYMBOLS, derive, format_derivation, substitute
+from gapoc.derivation import SYMBOLS, derive, format_derivation, substitute
 from gapoc.errors import MechanismError
 from gapoc.mechanism import Branch, Joint, Mechanism, branch_pairs, twist
 from gapoc.mechanism_file import exact_json_number, load_mechanism
