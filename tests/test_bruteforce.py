@@ -307,3 +307,5 @@ def test_the_synthesiser_against_the_brute_force_at_four_joints(target, tmp_path
     assert counts["gapoc_non_minimal"] == expected["gapoc_non_minimal"]
     assert counts["gapoc_confirmed"] == counts["gapoc_inside_vocabulary"] - \
         expected["gapoc_not_confirmed"]
+    assert counts["gapoc_not_brute_valid_one_direction"] == \
+        expected["gapoc_not_brute_valid_one_direction"]

@@ -15,7 +15,9 @@ a separate process) into the cache folder.  It prints:
 * twins: gapoc rows that are one kinematic chain (the same normal form of the geometry
   that holds over the motion);
 * non-minimal gapoc rows: a valid brute-force row of the same chain holds fewer relations;
-* gapoc rows that are not a valid brute-force row, with the reason.
+* gapoc rows that are not a valid brute-force row, with the independent check on
+  gapoc's own instance and the number of common directions its assembly needs (the
+  enumeration has one).
 
 A gapoc row is read from its mechanism file: the relations measured on its instance
 (exactly) and kept over the motion (numerically), not the text of its structure.
@@ -74,6 +76,7 @@ def judge_gapoc_rows(rows, target):
         row["word"] = [j[0] for j in row["legs"][0]]
         row["home_atoms"], row["atoms"] = sorted(home), sorted(v.kept)
         row["key"] = _key(row["word"], v.kept)
+        row["directions"] = geometry.common_directions(row["legs"])
         row["text"] = enumeration.row_text(row["word"], v.kept)
         ok = v.agreed and v.dof == a + b and v.type == target
         row["check"] = "confirmed" if ok else (
@@ -109,7 +112,8 @@ def compare(brute, gapoc):
             non_minimal.append({"id": r["id"], "structure": r["structure"], "geometry": r["text"],
                                 "weaker": sorted({w["text"] for w in weaker})[:3]})
     unmatched = [{"id": r["id"], "structure": r["structure"], "geometry": r["text"],
-                  "check": r["check"]} for r in inside if r["key"] not in valid_keys]
+                  "check": r["check"], "directions": r["directions"]}
+                 for r in inside if r["key"] not in valid_keys]
     return {
         "counts": {
             "brute_screened": sum(r["screened"] for r in brute["rows"]),
@@ -120,7 +124,8 @@ def compare(brute, gapoc):
             "gapoc_confirmed": sum(r["check"] == "confirmed" for r in inside),
             "families_missing": len(missing), "twin_groups": len(twins),
             "twin_rows": sum(len(t) - 1 for t in twins), "gapoc_non_minimal": len(non_minimal),
-            "gapoc_not_brute_valid": len(unmatched)},
+            "gapoc_not_brute_valid": len(unmatched),
+            "gapoc_not_brute_valid_one_direction": sum(r["directions"] <= 1 for r in unmatched)},
         "missing": missing, "twins": twins, "non_minimal": non_minimal,
         "unmatched": unmatched,
         "outside": sorted({r["outside"] for r in gapoc if r["key"] is None}),
@@ -158,9 +163,12 @@ def _print(result, target, seconds):
     for r in result["non_minimal"]:
         print(f"  {r['id']} {r['structure']}   geometry {r['geometry']}   weaker: "
               f"{'; '.join(r['weaker'])}")
-    print(f"gapoc rows that are no valid brute-force row: {c['gapoc_not_brute_valid']}")
+    print(f"gapoc rows that are no valid brute-force row: {c['gapoc_not_brute_valid']}, "
+          f"{c['gapoc_not_brute_valid_one_direction']} of them with at most one common "
+          "direction (the others need several: outside the enumeration)")
     for r in result["unmatched"]:
-        print(f"  {r['id']} {r['structure']}   geometry {r['geometry']}   check: {r['check']}")
+        print(f"  {r['id']} {r['structure']}   geometry {r['geometry']}   check: {r['check']}"
+              f"   common directions: {r['directions']}")
     print("outside the vocabulary: " + "; ".join(result["outside"]))
     print(f"({seconds:.0f} s)")
 
