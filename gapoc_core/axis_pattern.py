@@ -177,61 +177,21 @@ def axis_numbers(pattern: AxisPattern) -> list[int]:
     return numbers
 
 
-def _relation(pattern: AxisPattern, a: int, b: int) -> str:
-    ca, cb = pattern.classes[a], pattern.classes[b]
-    if ca == cb:
-        return "∥"
-    if tuple(sorted((ca, cb))) in pattern.perpendicular:
-        return "⊥"
-    return "-"
-
-
 def structure_text(pattern: AxisPattern) -> str:
     """Yang-style text of a branch, with clauses for relations not shown inline.
 
     Axis numbers in clauses count axes from the base, from 1: one for each
     R, P, H, Pa and C, two for a U, three for an S (:func:`axis_numbers`).
+    Printed by the notation's one printer
+    (:func:`gapoc.notation_printer.branch_text` of :func:`branch_pattern`), so
+    it reads back to the same branch and names every relation once.
+
+    >>> structure_text(parse_key("R.R.R.P|0.1.0.0|||2-3"))       # a C parallel to axis 1
+    'R-R-C; 3∥1'
     """
-    number = axis_numbers(pattern)
-    printed = elements(pattern)
-    text = printed[0][0]
-    shown_parallel = set()
-    shown_perp = set()
-    for (_, left), (letter, right) in zip(printed, printed[1:]):
-        a, b = left[-1], right[0]
-        relation = _relation(pattern, a, b)
-        text += relation + letter
-        if relation == "∥":
-            shown_parallel.add((a, b))
-        elif relation == "⊥":
-            shown_perp.add(tuple(sorted((pattern.classes[a], pattern.classes[b]))))
-    for letter, axes in printed:
-        if letter == "C":
-            shown_parallel.add(tuple(axes))
-    clauses = []
-    # parallel: every axis tied to the first axis of its class, unless the inline chain shows it
-    linked = {}
-    for i, c in enumerate(pattern.classes):
-        linked.setdefault(c, []).append(i)
-    for c, axes in linked.items():
-        reached = {axes[0]}
-        for a, b in sorted(shown_parallel):
-            if a in reached:
-                reached.add(b)
-        for axis in axes[1:]:
-            if axis not in reached:
-                clauses.append(f"{number[axis]}∥{number[axes[0]]}")
-    for a, b in sorted(pattern.perpendicular):
-        if (a, b) in shown_perp:
-            continue
-        first_a, first_b = linked[a][0], linked[b][0]
-        hi, lo = max(first_a, first_b), min(first_a, first_b)
-        clauses.append(f"{number[hi]}⊥{number[lo]}")
-    printed = {axes for letter, axes in printed if letter in ("U", "S")}
-    for group in pattern.concurrent:
-        if tuple(group) not in printed:
-            clauses.append("concurrent(" + ",".join(str(number[g]) for g in group) + ")")
-    return text + ("; " + ", ".join(clauses) if clauses else "")
+    from .notation_printer import branch_text
+
+    return branch_text(branch_pattern(pattern))
 
 
 def branch_pattern(pattern: AxisPattern) -> BranchPattern:

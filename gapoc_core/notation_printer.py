@@ -17,14 +17,34 @@ from .errors import NotationError
 from .structure import (JOINT_AXES, SYMBOL, BranchPattern, Conflict, Structure, find,
                         format_joints, merge_conditions, normal_relations, union)
 
-__all__ = ["format_structure"]
+__all__ = ["format_structure", "branch_text"]
 
 _ASCII = {"∥": "||", "⊥": "_|_"}
 
 
 def _format_branch(pattern: BranchPattern, symbols=None, own=()) -> str:
     """``{-R∥R-P-; clauses}``; ``own`` are the branch's own assembly clauses (``1∥d``)."""
-    symbols = symbols or {}
+    text, clauses = _joints_and_clauses(pattern, symbols or {})
+    clauses += list(own)
+    return "{-" + text + "-" + ("; " + ", ".join(clauses) if clauses else "") + "}"
+
+
+def branch_text(pattern: BranchPattern, *, ascii: bool = False) -> str:
+    """One branch without braces: ``R∥R⊥Pa⊥R; 4∥1`` (the catalogue's ``branch_structures``).
+
+    The same joints and clauses as :func:`format_structure` prints inside the braces.
+
+    >>> from gapoc.notation_parser import parse_structure
+    >>> branch_text(parse_structure("R-R-C; 3||1").branches[0])
+    'R-R-C; 3∥1'
+    >>> branch_text(parse_structure("U-P-U; 1||5, 2||4").branches[0], ascii=True)
+    'U-P-U; 5||1, 4||2'
+    """
+    text, clauses = _joints_and_clauses(pattern, _ASCII if ascii else {})
+    return text + ("; " + ", ".join(clauses) if clauses else "")
+
+
+def _joints_and_clauses(pattern: BranchPattern, symbols) -> tuple[str, list]:
     joints = tuple(pattern.joints)
     try:
         relations = normal_relations(joints, pattern.relations)
@@ -79,8 +99,7 @@ def _format_branch(pattern: BranchPattern, symbols=None, own=()) -> str:
     for kind in ("coaxial", "concurrent"):
         for r in sorted((r for r in relations if r.kind == kind), key=lambda r: r.axes):
             clauses.append(f"{kind}({','.join(map(str, r.axes))})")
-    clauses += list(own)
-    return "{-" + text + "-" + ("; " + ", ".join(clauses) if clauses else "") + "}"
+    return text, clauses
 
 
 def format_structure(structure: Structure, *, ascii: bool = False) -> str:

@@ -37,11 +37,12 @@ from gapoc.axis_pattern import AxisPattern
 from gapoc.exact import cross, is_zero
 from gapoc.mechanism import Mechanism, branch_pairs
 
+from gapoc.notation_printer import format_structure
 from gapoc.structure import SYMBOL, Structure, merge_conditions
 from gapoc.structure import Assembly as Condition
 
 from .instances import build_branch, random_direction
-from .patterns import axis_numbers, structure_text
+from .patterns import axis_numbers
 
 __all__ = ["AssemblyChoice", "LegPlacement", "assembly_options", "is_weaker", "stated_conditions",
            "condition_text", "assembly_text", "assembly_words", "build_parallel_mechanism",
@@ -172,9 +173,15 @@ def assembly_words(pattern: AxisPattern, assembly: AssemblyChoice) -> str:
 
 
 def structure_notation(pattern: AxisPattern, branches: int, assembly: AssemblyChoice) -> str:
-    """``3-{-R∥R∥R-R∥R-}`` plus the assembly bracket."""
-    text = structure_text(pattern)
-    return f"{branches}-{{-{text}-}}" + assembly_text(pattern, assembly)
+    """``3-{-R∥R∥R-R∥R-}`` plus the assembly bracket: the notation's one printer
+    (:func:`gapoc.notation.format_structure`) of :func:`structure_value`.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> delta = parse_key("R.R.Pa.R|0.0.1.0|0-1||")
+    >>> structure_notation(delta, 3, AssemblyChoice(((0, "general"), (1, "general")), ()))
+    '3-{-R∥R⊥Pa⊥R-; 4∥1}'
+    """
+    return format_structure(structure_value(pattern, branches, assembly))
 
 
 def structure_value(pattern: AxisPattern, branches: int, assembly: AssemblyChoice) -> Structure:

@@ -204,3 +204,17 @@ def test_api_names_stay_functions_after_every_module_is_imported():
                  "synthesize"):
         assert callable(getattr(gapoc, name)) and not isinstance(getattr(gapoc, name),
                                                                  type(gapoc)), name
+
+
+def test_one_printer_writes_every_catalogue_text(synth_cache):
+    # the structure column is the notation's canonical text, and each leg's text is what
+    # the same printer writes for the branch read back from it
+    from gapoc.notation import format_structure
+    from gapoc.notation_printer import branch_text
+
+    catalogue = gapoc.synthesize(["0T3R", "3T0R"], max_joints=3, jobs=1)
+    assert catalogue.rows
+    for row in catalogue.rows:
+        structure = gapoc.parse_structure(row.structure)
+        assert format_structure(structure) == row.structure
+        assert branch_text(structure.branches[0]) == row.branch_structures
