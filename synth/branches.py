@@ -17,13 +17,12 @@ True
 
 from __future__ import annotations
 
-import math
 import random
 import zlib
 from dataclasses import dataclass
-from fractions import Fraction
 
 from gapoc.exact import cross, integer_rank, is_zero, sub
+from gapoc.integer_linalg import integer_row
 from gapoc.mechanism import branch_pairs, twist
 
 from .instances import build_branch, relations_after_float_motion
@@ -74,14 +73,8 @@ def generic_reference_point(branches, start: int = 1) -> tuple[int, int, int]:
 
 
 def _integer_rows(twists):
-    rows = []
-    for t in twists:
-        if all(isinstance(x, int) for x in t):
-            rows.append(list(t))
-            continue
-        scale = math.lcm(*(Fraction(x).denominator for x in t))
-        rows.append([int(Fraction(x) * scale) for x in t])
-    return rows
+    # each rational twist times the lcm of its denominators (no Fraction built per entry)
+    return [integer_row(t) for t in twists]
 
 
 def branch_numbers(branch) -> tuple[int, int, int, int]:
