@@ -27,6 +27,10 @@ from gapoc.synth.targets import parse_target
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
 
+# whole syntheses at max-joints 4-5 (minutes each): a long coverage run, left out of the
+# default test run; `pytest -m slow` (and .ci/run) runs it
+pytestmark = pytest.mark.slow
+
 RUNS = {
     "3T0R": {"max_joints": 5},
     "3T1R": {"branches": 4, "max_joints": 4},
