@@ -3,7 +3,8 @@
 The default run checks the enumerator against answers known by hand (planar legs,
 Cartesian and spherical PMs, a general 3-RRR), its normal form and minimality, its
 reader of catalogue files, its finite-motion check against the engine's analysis
-(two independent ways to one number) and against a change of frame.  The slow run
+(two independent ways to one number) and against a change of frame.  The run marked
+``bruteforce`` (by hand: over an hour with a cold cache, so not in CI)
 compares it with the synthesiser at ``--max-joints 4`` and asserts the measured
 comparison recorded in ``bench/bruteforce/recorded.json`` (issue 8 is open: the gaps
 are data, so that a change of the synthesiser shows).
@@ -290,7 +291,7 @@ RECORDED = json.loads((BRUTEFORCE / "recorded.json").read_text(encoding="utf-8")
     if (BRUTEFORCE / "recorded.json").is_file() else {}
 
 
-@pytest.mark.slow
+@pytest.mark.bruteforce     # over an hour with a cold cache: run by hand, not in CI
 @pytest.mark.parametrize("target", sorted(RECORDED))
 def test_the_synthesiser_against_the_brute_force_at_four_joints(target, tmp_path):
     """The measured comparison of ``results.md``: a change of either side shows here."""
