@@ -22,13 +22,14 @@ from __future__ import annotations
 
 import copy
 import os
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from fractions import Fraction
 from types import MappingProxyType
 from typing import Any, Mapping, Sequence, Union
 
 from .errors import GapocError, MechanismError
 from .mechanism import Mechanism
+from .poc import POC
 
 __all__ = ["analyze", "load", "derive", "parse_structure", "build_mechanism", "parse_point",
            "AnalysisReport", "POC", "BranchPOC", "PoseReport", "Actuation", "MechanismLike"]
@@ -185,28 +186,9 @@ def _freeze(value):
 
 
 @dataclass(frozen=True)
-class POC:
-    """The numbers and text of a POC set (SPEC §3 ``platform``).
-
-    ``translations = dim − rotations``; ``derived = translation_span − translations``.
-    """
-
-    dim: int
-    rotations: int
-    translations: int
-    translation_span: int
-    derived: int
-    type: str
-    poc: str
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "POC":
-        return cls(**{f.name: data[f.name] for f in fields(cls)})
-
-
-@dataclass(frozen=True)
 class BranchPOC(POC):
-    """One branch: its name, its freedom ``dof``, ``redundant`` freedoms and its POC."""
+    """One branch: its name, its freedom ``dof``, ``redundant`` freedoms and its POC
+    (the fields of :class:`gapoc.poc.POC`; ``poc`` is the Yang text)."""
 
     name: str = ""
     dof: int = 0
@@ -226,10 +208,15 @@ class PoseReport:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "PoseReport":
-        return cls(dof=data["dof"], xi=tuple(data["xi"]),
-                   over_constraints=data["over_constraints"],
-                   idle_motions=data["idle_motions"], platform=POC.from_dict(data["platform"]),
-                   branches=tuple(BranchPOC.from_dict(b) for b in data["branches"]))
+        return cls(**_pose_fields(data))
+
+
+def _pose_fields(data: Mapping[str, Any]) -> dict:
+    """The :class:`PoseReport` fields of a report or of its ``at_configuration``."""
+    return {"dof": data["dof"], "xi": tuple(data["xi"]),
+            "over_constraints": data["over_constraints"], "idle_motions": data["idle_motions"],
+            "platform": POC.from_dict(data["platform"]),
+            "branches": tuple(BranchPOC.from_dict(b) for b in data["branches"])}
 
 
 @dataclass(frozen=True)
@@ -277,9 +264,7 @@ class AnalysisReport:
             mechanism=data["mechanism"],
             reference_point=tuple(Fraction(x) for x in data["reference_point"]),
             reference_point_chosen=data["reference_point_chosen"],
-            dof=data["dof"], xi=tuple(data["xi"]), over_constraints=data["over_constraints"],
-            idle_motions=data["idle_motions"], platform=POC.from_dict(data["platform"]),
-            branches=tuple(BranchPOC.from_dict(b) for b in data["branches"]),
+            **_pose_fields(data),
             at_configuration=PoseReport.from_dict(at) if at is not None else None,
             actuation=Actuation(tuple(act["joints"]), act["source"], act["valid"],
                                 act["reason"]),

@@ -18,7 +18,7 @@ Examples
 from __future__ import annotations
 
 import re
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from itertools import combinations
 
 __all__ = ["POC", "read_poc", "motion_type", "ROTATIONAL_KINDS", "InconsistentRecordError",
@@ -41,10 +41,28 @@ class POC:
     type: str
     text: str
 
+    @property
+    def poc(self) -> str:
+        """The Yang notation, under its name in the JSON report (``platform.poc``)."""
+        return self.text
+
     def as_dict(self) -> dict:
         out = asdict(self)
         out["poc"] = out.pop("text")
         return out
+
+    @classmethod
+    def from_dict(cls, data) -> "POC":
+        """The inverse of :meth:`as_dict` (extra keys of ``data`` that are fields are read too).
+
+        >>> record = POC(3, 0, 3, 3, 0, "3T0R", "[t^3; r^0]")
+        >>> POC.from_dict(record.as_dict()) == record, record.poc
+        (True, '[t^3; r^0]')
+        """
+        names = [f.name for f in fields(cls)]
+        values = {name: data["poc" if name == "text" else name] for name in names
+                  if name in data or name == "text"}
+        return cls(**values)
 
 
 class InconsistentRecordError(RuntimeError):

@@ -179,14 +179,19 @@ def _placement(paired, i, n, radius, gap):
     return beta, _rz(beta) @ np.array([radius, side, 0.0])
 
 
-def _base_rotation(method, beta, cone):
-    method = method - 4 if method in _PAIRED_BASE else method
+def _circle_rotation(method, beta):
+    """Couplings 1-3 of base and platform alike: z vertical, tangential, radial."""
     if method == 1:
         return _rz(math.pi / 2 + beta)
     if method == 2:
         return _eulxyz((-math.pi / 2, -beta, -math.pi / 2))
-    if method == 3:
-        return _eulxyz((-math.pi / 2, -math.pi / 2 - beta, 0.0))
+    return _eulxyz((-math.pi / 2, -math.pi / 2 - beta, 0.0))
+
+
+def _base_rotation(method, beta, cone):
+    method = method - 4 if method in _PAIRED_BASE else method
+    if method in (1, 2, 3):
+        return _circle_rotation(method, beta)
     if method == 4:
         return _rz(math.pi / 2 + beta) @ _rx(-cone)
     if method == 9:
@@ -198,12 +203,8 @@ def _base_rotation(method, beta, cone):
 
 def _platform_rotation(method, beta, angle):
     method = method - 3 if method in _PAIRED_PLATFORM else method
-    if method == 1:
-        return _rz(math.pi / 2 + beta)
-    if method == 2:
-        return _eulxyz((-math.pi / 2, -beta, -math.pi / 2))
-    if method == 3:
-        return _eulxyz((-math.pi / 2, -math.pi / 2 - beta, 0.0))
+    if method in (1, 2, 3):
+        return _circle_rotation(method, beta)
     if method == 8:
         return _ry(math.pi / 2) @ _rx(angle)
     if method == 9:
