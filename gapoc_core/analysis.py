@@ -38,8 +38,8 @@ from gapoc.rules.coupling import coupling_degree
 from gapoc.rules.dof import (dof_from_loops, idle_motions, loop_dimensions, over_constraints,
                              platform_space)
 
-__all__ = ["analyze", "choose_reference_point", "evaluate_pose", "mechanism_size",
-           "report_problems"]
+__all__ = ["analyze", "choose_reference_point", "evaluate_pose", "inactive_axes",
+           "mechanism_size", "report_problems"]
 
 #: the gap (smallest kept over largest dropped singular value) below which a
 #: rank read at a numerically reached pose is reported as uncertain
@@ -191,6 +191,7 @@ def _float_at(mechanism, pairs_per_branch, pose, finite=True):
     gaps.append(singular_gap(jacobian) if jacobian.size else float("inf"))
     result["_gap"] = min(gaps)
     result["_first_order_dof"] = result["dof"]
+    result["_motion"] = _null_space_rows(jacobian, sum(len(t) for t in twists))
     if finite is None:
         return result, FloatSubspace.span
     result["_jacobian_mobility"] = found.first_order
@@ -215,8 +216,46 @@ def _read_finite_motion(result, found, first_twists):
     motion = found.tangent[:, :width] @ first_twists if found.dimension else np.zeros((0, 6))
     platform = FloatSubspace.span(motion, 6) if found.dimension else FloatSubspace.zero(6)
     result["dof"] = found.dimension
+    result["_motion"] = found.tangent if found.dimension else np.zeros((0, found.tangent.shape[1]))
     result["platform"] = read_poc(platform, result["_names"]).as_dict()
     result["idle_motions"] = idle_motions(found.dimension, platform.dim)
+
+
+def _null_space_rows(jacobian, joints):
+    """Orthonormal rows spanning the null space of the closure Jacobian (joint rates)."""
+    if jacobian.size == 0:
+        return np.eye(joints)
+    _, values, vt = np.linalg.svd(jacobian)
+    rank = int(np.sum(values > RANK_TOLERANCE * max(1.0, values[0] if values.size else 1.0)))
+    return vt[rank:]
+
+
+def inactive_axes(motion) -> list:
+    """Indices of the joint variables that no motion of ``motion`` moves.
+
+    ``motion`` holds orthonormal rows spanning the mechanism's motion (joint
+    rates).  The rate a joint can have is the length of its column: the
+    projection of the joint's unit rate onto the motion.  It is zero (below
+    :data:`gapoc.floating.RANK_TOLERANCE`, the basis being of unit length)
+    exactly when every motion leaves the joint still.
+
+    >>> inactive_axes(np.array([[0.6, 0.8, 0.0], [0.0, 0.0, 1e-14]]))
+    [2]
+    """
+    motion = np.asarray(motion, dtype=float)
+    if motion.shape[0] == 0:
+        return list(range(motion.shape[1]))
+    rates = np.linalg.norm(motion, axis=0)
+    return [int(i) for i in np.flatnonzero(rates <= RANK_TOLERANCE)]
+
+
+def _inactive_joints(pairs_per_branch, results):
+    """Labels of the joints inactive at every pose of ``results``, and whether the poses
+    agree on them (the cross-check)."""
+    labels = [p.label for pairs in pairs_per_branch for p in pairs]
+    sets = [set(inactive_axes(r["_motion"])) for r in results]
+    common = set.intersection(*sets)
+    return [labels[i] for i in sorted(common)], all(s == sets[0] for s in sets)
 
 
 def _public(result):
@@ -246,7 +285,9 @@ def _full_cycle(mechanism, pairs_per_branch, reference_point, tolerant=False):
         info = {"method": method, "moved": True,
                 "poses_agree": _same_numbers(result, check),
                 # an open chain has no loop: its first-order and finite mobility agree
-                "first_order_dof": result["dof"], "constraint_singular": False}
+                "first_order_dof": result["dof"], "constraint_singular": False,
+                # every joint of an open chain moves on its own
+                "inactive_joints": [], "inactive_joints_agree": True}
         return result, span, info
     size = mechanism_size(mechanism, reference_point)
     pose = float_pose(pairs_per_branch, reference_point, float(size))
@@ -265,6 +306,9 @@ def _full_cycle(mechanism, pairs_per_branch, reference_point, tolerant=False):
             first["platform"] = read_poc(FloatSubspace.zero(6)).as_dict()
         first["_rigid"] = True
         info["poses_agree"] = True
+        # no joint moves: every joint is inactive
+        info["inactive_joints"] = [p.label for pairs in pairs_per_branch for p in pairs]
+        info["inactive_joints_agree"] = True
         info["rank_gap"] = first["_gap"]
         _finite_info(info, first)
         return first, span, info
@@ -274,6 +318,8 @@ def _full_cycle(mechanism, pairs_per_branch, reference_point, tolerant=False):
     second, _ = _float_at(mechanism, pairs_per_branch, again,
                           finite=True if _singular_at(first) else None)
     info["poses_agree"] = _same_numbers(first, second)
+    info["inactive_joints"], info["inactive_joints_agree"] = \
+        _inactive_joints(pairs_per_branch, [first, second])
     info["rank_gap"] = min(first["_gap"], second["_gap"])
     info["clear"] = bool(info["rank_gap"] > CLEAR_GAP and first["_local"].clear
                          and ("_local" not in second or second["_local"].clear)

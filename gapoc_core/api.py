@@ -237,7 +237,9 @@ class AnalysisReport:
     ``branches`` are the full-cycle answers (a generic pose reached by finite
     motion); ``at_configuration`` holds the exact numbers at the given pose;
     ``coupling`` and ``full_cycle`` are read-only mappings with the keys of
-    the JSON report.  :meth:`to_dict` is the JSON report itself.
+    the JSON report.  ``inactive_joints`` names the joints that no full-cycle
+    motion moves (``full_cycle["inactive_joints"]``; the R of a PPPR leg in a
+    3T0R mechanism).  :meth:`to_dict` is the JSON report itself.
     """
 
     mechanism: str
@@ -253,6 +255,7 @@ class AnalysisReport:
     actuation: Actuation
     coupling: Mapping[str, Any] | None
     full_cycle: Mapping[str, Any]
+    inactive_joints: tuple
     _json: Mapping[str, Any] = field(repr=False, compare=False)
 
     @classmethod
@@ -270,6 +273,7 @@ class AnalysisReport:
                                 act["reason"]),
             coupling=_freeze(data["coupling"]) if data.get("coupling") is not None else None,
             full_cycle=_freeze(data["full_cycle"]),
+            inactive_joints=tuple(data["full_cycle"].get("inactive_joints", ())),
             _json=_freeze(copy.deepcopy(dict(data))))
 
     def to_dict(self) -> dict:
@@ -308,8 +312,10 @@ def analyze(mechanism: MechanismLike, *, reference_point=None) -> AnalysisReport
     >>> report = analyze("R∥R∥R", reference_point="1,2,3")
     >>> report.platform.type, report.platform.poc, report.dof
     ('2T1R', '[t^2(⊥R1); r^1(∥R1)]', 3)
-    >>> report.to_dict()["platform"]["type"]
-    '2T1R'
+    >>> report.to_dict()["platform"]["type"], report.inactive_joints
+    ('2T1R', ())
+    >>> analyze("3-{-P-P-P-R-}").inactive_joints
+    ('R14', 'R24', 'R34')
     """
     from .analysis import analyze as run_analysis
     from .report import report_json

@@ -75,6 +75,12 @@ def format_report(report: dict) -> str:
     if coupling is not None and coupling["delta"]:
         lines.append(f"coupling    κ = {coupling['kappa']}   order {', '.join(coupling['ordering'])}"
                      f"   Δ = ({_signed(coupling['delta'])})")
+    inactive = info.get("inactive_joints")
+    if inactive is not None:
+        checked = "" if info.get("inactive_joints_agree", True) else \
+            " (the two poses disagree on others)"
+        lines.append("inactive    " + (", ".join(inactive) + ": no full-cycle motion moves them"
+                                       if inactive else "none") + checked)
     agree = "two poses agree" if info.get("poses_agree") else "POSES DISAGREE: treat with care"
     moved = "" if info.get("moved", True) else ", could not move (rigid)"
     lines.append(f"full cycle  {info['method']}{moved}; {agree}")

@@ -17,7 +17,8 @@ FLAGS = {"max_joints": "--max-joints", "branches": "--branches", "jobs": "--jobs
          "joint_types": "--joints", "scheduler": "--scheduler", "backend": "--backend",
          "target": "--target", "max_perpendicular": "--max-perpendicular", "sort": "--sort",
          "max_joints_per_leg": "--max-joints-per-leg",
-         "max_over_constraints": "--max-over-constraints", "max_kappa": "--max-kappa"}
+         "max_over_constraints": "--max-over-constraints", "max_kappa": "--max-kappa",
+         "no_inactive": "--no-inactive"}
 
 
 def _target_texts(targets, targets_file) -> list:
@@ -75,11 +76,13 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--base-actuated", is_flag=True,
               help="Only rows whose actuators are all the first joint of their leg.")
 @click.option("--no-parallelogram", is_flag=True, help="Only rows without a Pa joint.")
+@click.option("--no-inactive", is_flag=True,
+              help="Only rows without inactive joints (joints no full-cycle motion moves).")
 @click.option("--no-page", is_flag=True, help="Do not write index.html and sketches/.")
 def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helical, joint_types,
                allow_redundant, allow_idle, mixed, keep_rejected, jobs, backend, scheduler, no_cache,
                quiet, sort, max_joints_per_leg, max_over_constraints, max_kappa, base_actuated,
-               no_parallelogram, no_page):
+               no_parallelogram, no_inactive, no_page):
     """Which mechanisms have this motion?  Writes OUT/catalogue.csv, OUT/mechanisms/ and the
     page OUT/index.html with OUT/sketches/."""
     from .api import synthesize as run
@@ -87,7 +90,8 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
 
     filters = {"max_joints_per_leg": max_joints_per_leg,
                "max_over_constraints": max_over_constraints, "max_kappa": max_kappa,
-               "base_actuated_only": base_actuated, "no_parallelogram": no_parallelogram}
+               "base_actuated_only": base_actuated, "no_parallelogram": no_parallelogram,
+               "no_inactive": no_inactive}
     progress = sys.stderr.isatty() and not quiet
     if jobs is None:
         jobs = os.cpu_count() or 1

@@ -33,6 +33,10 @@ from .search import CSV_FIELDS
 __all__ = ["write_outputs", "summary_table", "OUTPUT_FIELDS", "FILTERS"]
 
 
+#: the normal form's columns, after ``leg_classes`` (:mod:`gapoc.synth.normal_form`)
+_NORMAL_FORM_FIELDS = ("inactive_joints", "variants", "special_cases")
+
+
 def _output_fields(fields):
     if "family" in fields:          # the search's columns already have the ranking's
         return tuple(fields)
@@ -43,6 +47,8 @@ def _output_fields(fields):
             out.append("family")
         elif name == "coupling_degree":
             out.extend(("joints_per_leg", "score"))
+        elif name == "leg_classes":
+            out.extend(_NORMAL_FORM_FIELDS)
     return tuple(out)
 
 
@@ -51,7 +57,7 @@ OUTPUT_FIELDS = _output_fields(CSV_FIELDS)
 
 #: the keyword filters ``write_outputs`` accepts (see :func:`gapoc.synth.ranking.filter_rows`)
 FILTERS = ("max_joints_per_leg", "max_over_constraints", "max_kappa", "base_actuated_only",
-           "no_parallelogram")
+           "no_parallelogram", "no_inactive")
 
 
 def _public(row):
@@ -149,6 +155,12 @@ def summary_table(result, limit: int = 25) -> str:
              f"{c['branch_candidates']} can contain the target, "
              f"{c['candidate_mechanisms']} candidate mechanisms, "
              f"{c['rejected_by_verification']} rejected by finite motion)"]
+    if "twin_groups" in c:
+        inactive = sum(1 for r in result.rows if r.get("inactive_joints"))
+        lines.append(f"  normal form: {c['rows_before_normal_form']} verified rows, "
+                     f"{c['twin_rows']} other writings of {c['twin_groups']} chains in "
+                     f"variants, {c['special_cases']} special cases under their family; "
+                     f"{inactive} rows with inactive joints")
     if "mixed_classes" in c:
         lines.append(f"  mixed: {c['mixed_classes']} POC classes of legs, "
                      f"{c['mixed_leg_sets']} class multisets tried, "
@@ -157,8 +169,11 @@ def summary_table(result, limit: int = 25) -> str:
         width = max(len(r["structure"]) for r in result.rows[:limit])
         lines.append(f"  {'id':<10} {'structure':<{width}}  dof  κ   known")
         for row in result.rows[:limit]:
-            lines.append(f"  {row['id']:<10} {row['structure']:<{width}}  {row['dof']:<4} "
-                         f"{str(row['coupling_degree']):<3} {row['known_mechanism']}")
+            inactive = f"  (inactive {row['inactive_joints']})" \
+                if row.get("inactive_joints") else ""
+            lines.append((f"  {row['id']:<10} {row['structure']:<{width}}  {row['dof']:<4} "
+                          f"{str(row['coupling_degree']):<3} {row['known_mechanism']}"
+                          + inactive).rstrip())
         if len(result.rows) > limit:
             lines.append(f"  ... {len(result.rows) - limit} more in the CSV")
     return "\n".join(lines)

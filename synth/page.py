@@ -14,7 +14,7 @@ honoured everywhere, and loading 1 200 drawings at once takes a minute).  It sho
   DOF, over-constraints, κ, actuation, known mechanism, POC sets, assembly
   conditions in words and a link to its mechanism file;
 * filters (text, most joints per leg, most over-constraints, largest κ,
-  actuators on the base, no parallelogram, grouping) and sortable columns.
+  actuators on the base, no parallelogram, no inactive joint, grouping) and sortable columns.
 
 Filters and order are read from the address, query or fragment, with the
 names of :data:`PAGE_PARAMETERS` (``index.html?max_kappa=1&base=1#sort=dof``),
@@ -49,7 +49,8 @@ PAGE_PARAMETERS = {
     "q": "text that structure, family, POC or known name must contain",
     "max_joints": "most joints per leg", "max_oc": "most over-constraints",
     "max_kappa": "largest coupling degree κ", "base": "1: every actuator on the base",
-    "no_pa": "1: no parallelogram", "target": "one target only",
+    "no_pa": "1: no parallelogram", "no_inactive": "1: no inactive joint",
+    "target": "one target only",
     "sort": "column: order (as written), id, structure, joints, dof, oc, kappa, act, known",
     "desc": "1: descending", "group": "0: no grouping by family",
     "eager": "1: load every sketch now (tests)",
@@ -62,6 +63,9 @@ STAGES = (("enumerated", "branch patterns enumerated"), ("kept", "branch pattern
           ("rejected_by_verification", "rejected by finite motion"),
           ("mixed_classes", "POC classes of legs (mixed)"),
           ("mixed_leg_sets", "class multisets tried (mixed)"),
+          ("rows_before_normal_form", "verified rows before the normal form"),
+          ("twin_rows", "other writings of one chain (in variants)"),
+          ("special_cases", "special cases listed under their family"),
           ("accepted", "mechanism types in the catalogue"))
 
 _STYLE = """
@@ -89,7 +93,7 @@ const body=document.querySelector('#catalogue tbody');
 const rows=Array.from(body.querySelectorAll('tr.row'));
 const heads={};body.querySelectorAll('tr.family').forEach(h=>heads[h.dataset.family]=h);
 const $=id=>document.getElementById(id);
-const fields=['q','max_joints','max_oc','max_kappa','base','no_pa','target','group'];
+const fields=['q','max_joints','max_oc','max_kappa','base','no_pa','no_inactive','target','group'];
 const state={sort:'order',desc:false};
 function read(){
   const p=new URLSearchParams(location.search);
@@ -114,6 +118,7 @@ function key(r){const s=state.sort;
 function apply(){
   const q=$('f-q').value.trim().toLowerCase(),mj=num($('f-max_joints')),mo=num($('f-max_oc')),
     mk=num($('f-max_kappa')),base=$('f-base').checked,nopa=$('f-no_pa').checked,
+    noin=$('f-no_inactive')?$('f-no_inactive').checked:false,
     tg=$('f-target')?$('f-target').value:'',group=$('f-group').checked;
   let shown=0;
   for(const r of rows){const d=r.dataset;let ok=true;
@@ -123,6 +128,7 @@ function apply(){
     if(mk!==null&&(d.kappa===''||Number(d.kappa)>mk))ok=false;
     if(base&&d.act!=='0')ok=false;
     if(nopa&&d.pa!=='0')ok=false;
+    if(noin&&d.inactive)ok=false;
     if(tg&&d.target!==tg)ok=false;
     r.hidden=!ok;if(ok)shown++;}
   const order=rows.slice().sort((a,b)=>{const x=key(a),y=key(b);
@@ -187,7 +193,7 @@ def _summary(summaries, rows) -> str:
     return "".join(parts)
 
 
-def _filters(targets, total) -> str:
+def _filters(targets, total, inactive=False) -> str:
     target = ""
     if len(targets) > 1:
         options = "".join(f"<option>{_e(t)}</option>" for t in targets)
@@ -200,8 +206,19 @@ def _filters(targets, total) -> str:
             "<label>κ ≤ <input id=f-max_kappa type=number min=0></label>"
             "<label><input id=f-base type=checkbox> actuators on the base</label>"
             "<label><input id=f-no_pa type=checkbox> no parallelogram</label>"
+            + ("<label><input id=f-no_inactive type=checkbox> no inactive joint</label>"
+               if inactive else "") +
             f"{target}<label><input id=f-group type=checkbox checked> group by family</label>"
             f"<b><span id=visible-count>{total}</span> of {total} rows shown</b></div>")
+
+
+def _listed(label, text) -> str:
+    """The structures of a ``variants`` or ``special_cases`` cell, one per line."""
+    items = [t for t in str(text or "").split(" | ") if t]
+    if not items:
+        return ""
+    codes = "".join(f"<br><code>{_e(t)}</code>" for t in items)
+    return f"<br><span class=listed>{_e(label)} ({len(items)}):{codes}</span>"
 
 
 def _row_html(order, row, families, size, inactive) -> str:
@@ -237,7 +254,9 @@ def _row_html(order, row, families, size, inactive) -> str:
         cells.append(f"<td>{_e(attrs['inactive'])}</td>")
     cells += [f"<td>{_e(row.get('actuation'))}</td>", f"<td>{_e(attrs['known'])}</td>",
               f"<td class=poc>platform {_e(row['platform_poc'])}<br>legs "
-              f"{_e(row['branch_poc'])}<br>{_e(row.get('assembly'))}</td>"]
+              f"{_e(row['branch_poc'])}<br>{_e(row.get('assembly'))}"
+              f"{_listed('also written', row.get('variants'))}"
+              f"{_listed('special cases', row.get('special_cases'))}</td>"]
     return f'<tr class="row" {data}>{"".join(cells)}</tr>'
 
 
@@ -282,6 +301,6 @@ def page_html(rows, summaries, sketches=None) -> str:
             "see <code>gapoc.synth.ranking</code>). Paste a structure into "
             "<code>gapoc analyze</code> to analyse it. Data: <a href=\"catalogue.csv\">"
             f"catalogue.csv</a>.</p>{_summary(summaries, rows)}<h2>Mechanisms</h2>"
-            f"{_filters(targets, len(rows))}<table id=catalogue><thead><tr>{header}</tr>"
+            f"{_filters(targets, len(rows), inactive)}<table id=catalogue><thead><tr>{header}</tr>"
             f"</thead><tbody>{''.join(body)}</tbody></table>"
             f"<script>{_SCRIPT}</script></body></html>\n")

@@ -19,7 +19,8 @@ The **score** (lower is better) weighs what makes a mechanism practical::
   joint is its leg's first joint; no valid actuation counts as 5);
 * Pa — parallelograms in the leg that has most.
 
-(Inactive joints will add 3 each once the catalogue has that column.)  Rows
+Inactive joints (the ``inactive_joints`` column) are flagged, not scored;
+``no_inactive`` filters them out.  Rows
 are ordered by score, then J, then structure text; :func:`sort_rows` with a
 column orders by that column first (numbers as numbers, empty cells last).
 
@@ -45,7 +46,7 @@ from gapoc.errors import GapocError
 from gapoc.mechanism import JOINT_FREEDOM
 
 __all__ = ["family", "leg_joints", "joints_per_leg", "parallelograms", "actuator_distance",
-           "base_actuated", "score", "RANK_FIELDS", "SORT_COLUMNS", "ranked_row", "sort_rows",
+           "base_actuated", "has_inactive_joints", "score", "RANK_FIELDS", "SORT_COLUMNS", "ranked_row", "sort_rows",
            "filter_rows", "check_filters", "check_sort", "rank_result"]
 
 #: the columns ranking adds to a row
@@ -55,7 +56,8 @@ RANK_FIELDS = ("family", "joints_per_leg", "score")
 SORT_COLUMNS = ("score", "family", "joints_per_leg", "structure", "n_branches",
                 "branch_structures", "branch_poc", "assembly", "assembly_symbols",
                 "platform_poc", "dof", "xi", "over_constraints", "derived", "actuation",
-                "coupling_degree", "known_mechanism", "leg_classes", "status")
+                "coupling_degree", "known_mechanism", "leg_classes", "inactive_joints",
+                "status")
 
 _JOINT = re.compile(r"Pa|[RPHCUS]")
 _LABEL = re.compile(r"^(?:Pa|[RPHCUS])(\d)(\d+)[a-z]?$")
@@ -120,6 +122,16 @@ def actuator_distance(row):
             raise GapocError(f"actuation: cannot read the joint label {label!r}")
         distances.append(int(match.group(2)) - 1)
     return max(distances)
+
+
+def has_inactive_joints(row) -> bool:
+    """Whether some joint of the row does not move in its full-cycle motion
+    (the ``inactive_joints`` column is not empty).
+
+    >>> has_inactive_joints({"inactive_joints": "R14, R24, R34"}), has_inactive_joints({})
+    (True, False)
+    """
+    return bool(str(row.get("inactive_joints") or "").strip())
 
 
 def base_actuated(row) -> bool:
@@ -209,10 +221,12 @@ def check_filters(*, max_joints_per_leg=None, max_over_constraints=None, max_kap
 
 def filter_rows(rows, *, max_joints_per_leg: int | None = None,
                 max_over_constraints: int | None = None, max_kappa: int | None = None,
-                base_actuated_only: bool = False, no_parallelogram: bool = False):
+                base_actuated_only: bool = False, no_parallelogram: bool = False,
+                no_inactive: bool = False):
     """The rows that pass every given filter, in their order.
 
-    A row of unknown κ fails ``max_kappa``.
+    A row of unknown κ fails ``max_kappa``; ``no_inactive`` drops the rows with an
+    ``inactive_joints`` entry (:func:`has_inactive_joints`).
 
     >>> rows = [{"branch_structures": "P-P-Pa", "over_constraints": "3", "coupling_degree": "1",
     ...          "actuation": "P11, P21, P31"},
@@ -222,6 +236,9 @@ def filter_rows(rows, *, max_joints_per_leg: int | None = None,
     (1, 1)
     >>> len(filter_rows(rows, base_actuated_only=True)), len(filter_rows(rows, max_joints_per_leg=3))
     (1, 1)
+    >>> rows[0]["inactive_joints"] = "Pa13, Pa23, Pa33"
+    >>> len(filter_rows(rows, no_inactive=True))
+    1
     """
     check_filters(max_joints_per_leg=max_joints_per_leg,
                   max_over_constraints=max_over_constraints, max_kappa=max_kappa)
@@ -237,6 +254,8 @@ def filter_rows(rows, *, max_joints_per_leg: int | None = None,
             if kappa is None or kappa > max_kappa:
                 return False
         if base_actuated_only and not base_actuated(row):
+            return False
+        if no_inactive and has_inactive_joints(row):
             return False
         return not (no_parallelogram and parallelograms(row) > 0)
 

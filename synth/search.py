@@ -47,6 +47,7 @@ from .library import build_library
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
                     mixed_assembly_words, mixed_leg_sets, mixed_structure)
 from .naming import known_name
+from .normal_form import collapse_rows
 from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
@@ -330,6 +331,7 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
         "actuation": ", ".join(report["actuation"]["joints"])
         if report["actuation"]["valid"] else "",
         "coupling_degree": "" if coupling is None else coupling["kappa"],
+        "inactive_joints": ", ".join(report["full_cycle"]["inactive_joints"]),
         "verified": not problems,
         "status": "accepted" if not problems else "rejected",
         "reason": "; ".join(problems),
@@ -427,6 +429,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     seconds["verification"] = lap()
     pairs = [pair for chunk in results for pair in chunk]
     pairs.sort(key=lambda p: (p[0]["_freedom"], p[0]["structure"]))
+    pairs, normal_counts = collapse_rows(pairs)     # one row per kinematic chain
     rows, rejected, mechanisms = [], [], {}
     name = target_name(a, b)
     for row, mechanism in pairs:
@@ -448,6 +451,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                    "candidate_mechanisms": len(accepted), "accepted": len(rows),
                    "rejected_by_verification": len(rejected)})
     counts.update(mixed_counts)
+    counts.update(normal_counts)
     return SynthesisResult(name, out_rows[:len(rows)], out_rows[len(rows):], counts, mechanisms,
                            seconds)
 
