@@ -41,7 +41,9 @@ writing: orbit for the swaps, isomorphism for the legs.
   listed in the ``special_cases`` column of each of its weakest such rows
   (its families) and is no row of its own.
 
-Both columns hold structure texts separated by `` | ``.
+Both columns hold structure texts separated by `` | ``; a special case
+with several writings is listed as its best writing and the others, joined
+by `` = `` (``3-{-P-P-C-} = 3-{-P-P-P∥R-} = …``).
 
 Examples
 --------
@@ -70,10 +72,13 @@ from .ranking import joints_per_leg, score
 
 __all__ = ["leg_writing", "orbit", "normal_leg", "mechanism_legs", "mechanism_key",
            "topology_graph", "same_mechanism", "is_special_case", "collapse_rows",
-           "SEPARATOR", "NORMAL_FORM_FIELDS"]
+           "SEPARATOR", "SAME", "NORMAL_FORM_FIELDS"]
 
 #: between the structure texts of the ``variants`` and ``special_cases`` columns
 SEPARATOR = " | "
+
+#: between the writings of one special case (its best writing first)
+SAME = " = "
 
 #: the columns this module fills
 NORMAL_FORM_FIELDS = ("variants", "special_cases")
@@ -334,8 +339,10 @@ def collapse_rows(pairs):
     for special in sorted(kept, key=lambda entry: _order(entry[0])):
         found = families[id(special[0])]
         weakest = [f for f in found if not any(is_special_case(g[2], f[2]) for g in found)]
+        writings = [str(special[0]["structure"])] + \
+            [t for t in special[0]["variants"].split(SEPARATOR) if t]
         for family in weakest:
-            listed.setdefault(id(family[0]), []).append(str(special[0]["structure"]))
+            listed.setdefault(id(family[0]), []).append(SAME.join(writings))
     for row, _, _ in kept:
         row["special_cases"] = SEPARATOR.join(listed.get(id(row), []))
     survivors = {id(entry[0]) for entry in kept} - specials

@@ -65,6 +65,7 @@ def test_report_attributes_read_the_json():
     assert report.actuation.valid and report.actuation.joints == tuple(data["actuation"]["joints"])
     assert report.coupling["kappa"] == data["coupling"]["kappa"]
     assert report.full_cycle["poses_agree"] is True
+    assert report.inactive_joints == tuple(data["full_cycle"]["inactive_joints"]) == ()
     assert report.reference_point == (14, -7, Fraction(17, 2))
 
 
@@ -137,6 +138,8 @@ def test_catalogue_rows_are_the_csv_rows(tmp_path, synth_cache):
         assert int(text["dof"]) == row.dof
         assert (tmp_path / "out" / row.mechanism_file).is_file()
         assert len(row.mechanism.branches) == row.n_branches
+        assert (row.inactive_joints, row.variants, row.special_cases) == \
+            (text["inactive_joints"], text["variants"], text["special_cases"])
     with pytest.raises(dataclasses.FrozenInstanceError):
         catalogue.rows[0].dof = 1
 

@@ -94,3 +94,17 @@ def test_synthesised_catalogue_has_every_required_column(synthesis, tmp_path):
         assert row["verified"] == "true" and row["dof"] == str(original["dof"])
         assert all(row[f] != "" for f in ("id", "target", "structure", "type", "dof",
                                           "platform_poc", "branch_poc", "mechanism_file"))
+
+
+def test_the_normal_form_columns_are_written_and_read_back(synthesis, tmp_path):
+    result = synthesis("1T0R", max_joints=3)
+    write_outputs([result], tmp_path, page=False)
+    rows = read_catalogue(tmp_path / "catalogue.csv")
+    fields = ("inactive_joints", "variants", "special_cases")
+    assert all(f in CSV_FIELDS for f in fields)
+    assert CSV_FIELDS.index("leg_classes") + 1 == CSV_FIELDS.index("inactive_joints")
+    by_structure = {r["structure"]: r for r in rank_result(result).rows}
+    for row in rows:
+        for f in fields:
+            assert row[f] == str(by_structure[row["structure"]][f])
+    assert all(any(r[f] for r in rows) for f in fields)                 # each column is used

@@ -134,7 +134,8 @@ def _low_over_constraints(rows):
     ("?base=1", {"base_actuated_only": True}),
     ("#no_pa=1&max_joints=2", {"no_parallelogram": True, "max_joints_per_leg": 2}),
     ("?max_kappa=0&no_pa=1", {"max_kappa": 0, "no_parallelogram": True}),
-], ids=["over-constraints", "base", "no-pa-joints", "kappa"])
+    ("#no_inactive=1", {"no_inactive": True}),
+], ids=["over-constraints", "base", "no-pa-joints", "kappa", "no-inactive"])
 def test_a_filter_hides_what_filter_rows_drops(browser, site, csv_rows, address, filters):
     low = _low_over_constraints(csv_rows)
     address = address.replace("LOW", str(low))
@@ -143,7 +144,7 @@ def test_a_filter_hides_what_filter_rows_drops(browser, site, csv_rows, address,
     expected = {r["id"] for r in filter_rows(csv_rows, **filters)}
     assert set(_shown(dom)) == expected
     assert dom.count == len(expected)
-    if address.startswith("?max_oc"):
+    if address.startswith(("?max_oc", "#no_inactive")):
         assert 0 < len(expected) < len(csv_rows)                      # the test can fail
     shown_families = {r["family"] for r in dom.rows if not r["hidden"]}
     for head in dom.families:                                        # empty families hidden
@@ -205,3 +206,15 @@ def test_a_screenshot_shows_the_page(browser, site, tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     data = shot.read_bytes()
     assert data.startswith(b"\x89PNG") and len(data) > 20_000        # not a blank page
+
+
+def test_the_page_shows_inactive_joints_variants_and_special_cases(site, csv_rows):
+    text = (site / "index.html").read_text(encoding="utf-8")
+    assert "<th data-sort=\"inactive\">inactive joints</th>" in text
+    assert "id=f-no_inactive" in text
+    flagged = [r for r in csv_rows if r["inactive_joints"]]
+    assert flagged and all(f'data-inactive="{r["inactive_joints"]}"' in text for r in flagged)
+    for column, label in (("variants", "also written"), ("special_cases", "special cases")):
+        listed = [r for r in csv_rows if r[column]]
+        assert listed, column                                         # the data has some
+        assert text.count(f"<span class=listed>{label} (") == len(listed)

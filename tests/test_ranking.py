@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from gapoc.catalogue.csv_io import read_catalogue
+from gapoc.analysis import analyze
 from gapoc.errors import GapocError
 from gapoc.synth.output import OUTPUT_FIELDS, write_outputs
 from gapoc.synth.ranking import (RANK_FIELDS, actuator_distance, base_actuated, family,
@@ -22,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import cli_env, synth_cache, synthesis, synthesize_command  # noqa: E402,F401
 
 FILTERS = [{"max_joints_per_leg": 2}, {"max_over_constraints": 1}, {"max_kappa": 0},
-           {"base_actuated_only": True}, {"no_parallelogram": True}]
+           {"base_actuated_only": True}, {"no_parallelogram": True}, {"no_inactive": True}]
 
 
 @pytest.fixture(scope="module")
@@ -128,6 +129,9 @@ def test_each_filter_keeps_exactly_what_it_says(result, flt):
             labels = [x.strip() for x in r["actuation"].split(",") if x.strip()]
             first = _first_joints(result.mechanisms[r["id"]])
             return bool(labels) and all(any(x.startswith(f) for f in first) for x in labels)
+        if name == "no_inactive":               # read from the analysis, not the column
+            report = analyze(result.mechanisms[r["id"]], at_configuration=False)
+            return not report["full_cycle"]["inactive_joints"]
         return "Pa" not in r["branch_structures"]
 
     assert kept == [r for r in rows if passes(r)]

@@ -1,0 +1,182 @@
+"""The kinematic normal form (:mod:`gapoc.synth.normal_form`): one row per chain.
+
+Unit tests on writings (C against R∥P, commuting P/Pa, an R and a P along its
+axis, pairs that do not commute, assemblies), isomorphism of topology graphs
+across legs, special cases, and the columns of a real synthesis.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+from gapoc.synth.assembly import AssemblyChoice
+from gapoc.synth.mixed import MixedAssembly
+from gapoc.synth.normal_form import (SAME, SEPARATOR, collapse_rows, is_special_case, leg_writing,
+                                     mechanism_key, mechanism_legs, orbit, same_mechanism,
+                                     topology_graph)
+from gapoc.synth.patterns import parse_key
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
+
+
+def _legs(key, n=3, directions=(), centres=()):
+    pattern = parse_key(key)
+    return mechanism_legs([pattern] * n, AssemblyChoice(tuple(directions), tuple(centres)))
+
+
+def _same(a, b, **options):
+    return mechanism_key(_legs(a, **options)) == mechanism_key(_legs(b, **options))
+
+
+# --- one chain, several writings -------------------------------------------
+
+def test_a_c_is_an_r_and_a_p_along_its_axis_in_either_order():
+    c = "R.P.P.P|0.0.1.2|||0-1"                          # C-P-P
+    assert _same(c, "R.P.P.P|0.0.1.2|||")                # R∥P-P-P
+    assert _same(c, "P.R.P.P|0.0.1.2|||")                # P∥R-P-P
+    assert _same(c, "R.P.P.P|0.1.2.0|||")                # R-P-P-P; 4∥1: P4 slides past P2, P3
+
+
+def test_two_translations_side_by_side_commute():
+    assert _same("P.P.R|0.1.1|||", "P.P.R|0.1.0|||")      # R∥P2 or R∥P1: the P's swap
+    assert _same("P.Pa.R|0.1.2|||", "Pa.P.R|0.1.2|||")    # a P and a Pa
+    assert _same("Pa.Pa.P|0.1.2|||", "Pa.P.Pa|0.1.2|||")
+
+
+def test_an_r_and_a_p_along_its_axis_commute():
+    assert _same("R.P.R|0.0.1|||", "P.R.R|0.0.1|||")
+    assert _same("R.R.P|0.1.1|||", "R.P.R|0.1.1|||")      # P∥R2 moves before R2
+
+
+def test_pairs_that_do_not_commute_stay_apart():
+    assert not _same("R.P|0.1|||", "P.R|0.1|||")          # P not along the R axis
+    assert not _same("R.R.P|0.1.0|||", "R.P.R|0.0.1|||")  # P∥R1 but next to R2
+    assert not _same("R.Pa|0.0|||", "Pa.R|0.0|||")        # a Pa's translation turns with R
+    assert not _same("R.R|0.0|||", "R.R|0.1|||")          # relations count
+
+
+def test_the_assembly_is_part_of_the_chain():
+    key = "P.R.R.R|0.1.1.1|||"
+    assert mechanism_key(_legs(key, directions=((1, "parallel"),))) != \
+        mechanism_key(_legs(key, directions=((1, "normal"),)))
+    # a commuting swap carries the condition with the axis it is on
+    assert mechanism_key(_legs("R.P.R|0.0.1|||", directions=((0, "parallel"),))) == \
+        mechanism_key(_legs("P.R.R|0.0.1|||", directions=((0, "parallel"),)))
+    assert mechanism_key(_legs("R.P.R|0.0.1|||", directions=((0, "parallel"),))) != \
+        mechanism_key(_legs("P.R.R|0.0.1|||", directions=((1, "parallel"),)))
+
+
+def test_the_orbit_renumbers_every_relation():
+    word, leg, assembly = leg_writing(parse_key("R.R.P.R|0.1.1.2||0-1|"), {1: "normal"},
+                                      {0: "common"})
+    writings = orbit(word, leg, assembly)
+    assert {w for w, _, _ in writings} == {("R", "R", "P", "R"), ("R", "P", "R", "R")}
+    moved = next((l, a) for w, l, a in writings if w == ("R", "P", "R", "R"))
+    assert ("conc", (0, 2)) in moved[0] and ("par", 1, 2) in moved[0]
+    assert ("common", (0, 2)) in moved[1] and ("normal", 1) in moved[1]
+
+
+# --- isomorphism across legs and rows --------------------------------------
+
+def test_identical_mechanisms_are_found_across_legs():
+    a, b = parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")
+    c_leg = parse_key("R.P.R.R|0.0.0.0|||0-1")           # C∥R∥R
+    c_other = parse_key("R.R.R.P|0.0.0.0|||")            # R∥R∥R∥P: the same chain
+    uniform = MixedAssembly("parallel")
+    first = topology_graph(mechanism_legs([a, a, c_leg], uniform))
+    second = topology_graph(mechanism_legs([c_other, a, a], uniform))
+    assert same_mechanism(first, second)                 # legs in another order, rewritten
+    third = topology_graph(mechanism_legs([b, a, c_leg], uniform))
+    assert not same_mechanism(first, third)
+    general = topology_graph(mechanism_legs([a, a, c_leg], MixedAssembly()))
+    assert not same_mechanism(first, general)            # the assembly differs
+
+
+def test_a_symmetric_row_and_a_mixed_row_of_one_leg_are_one_mechanism():
+    leg = parse_key("P.R.R.R|0.1.1.1|||")
+    symmetric = mechanism_legs([leg] * 3, AssemblyChoice(((1, "parallel"),), ()))
+    mixed = mechanism_legs([leg] * 3, MixedAssembly("parallel"))
+    assert same_mechanism(topology_graph(symmetric), topology_graph(mixed))
+
+
+# --- special cases -----------------------------------------------------------
+
+def test_extra_relations_on_one_chain_are_a_special_case():
+    family = _legs("P.P.P.R|0.1.2.3|||")                  # 3-PPPR
+    special = _legs("P.P.R.P|0.1.2.2|||2-3")               # 3-PPC: the R along the last P
+    assert is_special_case(family, special) and not is_special_case(special, family)
+    assert not is_special_case(family, family)            # equal is a twin, not special
+    assert not is_special_case(_legs("P.P.R.P|0.1.2.3|||"), _legs("P.P.P.R|0.1.2.3|||"))
+
+
+def test_a_special_case_needs_an_assembly_at_least_as_strong():
+    family = _legs("P.R.R.R|0.1.1.1|||", directions=((1, "parallel"),))
+    stronger = _legs("P.R.R.R|0.0.0.0|||", directions=((0, "parallel"),))
+    weaker = _legs("P.R.R.R|0.0.0.0|||")
+    assert is_special_case(family, stronger)
+    assert not is_special_case(family, weaker)
+
+
+def _row(key, assembly, n=3, **values):
+    row = {"structure": key, "branch_structures": key.split("|")[0].replace(".", "-"),
+           "over_constraints": 0, "coupling_degree": 1, "actuation": "",
+           "verified": True, "_patterns": [parse_key(key)] * n, "_assembly": assembly}
+    row.update(values)
+    return row
+
+
+def test_collapse_keeps_the_best_writing_and_lists_the_others():
+    general = AssemblyChoice((), ())
+    rows = [_row("R.P.P.P|0.0.1.2|||0-1", general, over_constraints=3),
+            _row("P.R.P.P|0.0.1.2|||", general, over_constraints=0),
+            _row("R.P.P.P|0.0.1.2|||", general, over_constraints=1),
+            _row("P.R.P.P|0.1.2.3|||", general, over_constraints=4),
+            _row("P.P.R.P|0.1.2.3|||", general, verified=False)]
+    pairs, counts = collapse_rows([(r, object()) for r in rows])
+    kept = [r for r, _ in pairs]
+    assert kept == [rows[3], rows[4]]                     # the C chain is a special case
+    assert rows[1]["variants"] == SEPARATOR.join(["R.P.P.P|0.0.1.2|||", "R.P.P.P|0.0.1.2|||0-1"])
+    assert rows[3]["special_cases"] == SAME.join(["P.R.P.P|0.0.1.2|||", "R.P.P.P|0.0.1.2|||",
+                                                  "R.P.P.P|0.0.1.2|||0-1"])
+    assert counts == {"rows_before_normal_form": 4, "twin_groups": 1, "twin_rows": 2,
+                      "special_cases": 1}
+    assert rows[4]["variants"] == rows[4]["special_cases"] == ""
+
+
+# --- on a synthesis ------------------------------------------------------------
+
+def test_a_synthesis_has_one_row_per_chain(synthesis):
+    result = synthesis("1T0R", max_joints=3)
+    counts = result.counts
+    assert counts["accepted"] == len(result.rows)
+    assert counts["rows_before_normal_form"] == \
+        counts["accepted"] + counts["twin_rows"] + counts["special_cases"]
+    assert counts["twin_rows"] > 0 and counts["special_cases"] > 0     # the test can fail
+    keys = [row["structure"] for row in result.rows]
+    assert len(set(keys)) == len(keys)
+    variants = [t for row in result.rows for t in row["variants"].split(SEPARATOR) if t]
+    special = [t for row in result.rows for t in row["special_cases"].split(SEPARATOR) if t]
+    assert not set(variants + special) & set(keys)        # a listed writing is no row
+    chains = {t.split(SAME)[0]: t.split(SAME)[1:] for t in special}
+    assert len(chains) == counts["special_cases"]         # one may sit under two families
+    assert len(variants) + sum(len(v) for v in chains.values()) == counts["twin_rows"]
+    assert "2-{-C-}[1∥d]" in chains                      # the C under P-R with P ∥ d
+
+
+def test_a_listed_writing_is_the_same_mechanism(synthesis):
+    """Every variant, rebuilt from its text, gives the kept row's motion."""
+    import gapoc
+
+    result = synthesis("3T0R", max_joints=3)
+    checked = 0
+    for row in result.rows:
+        for text in row["variants"].split(SEPARATOR):
+            if text:
+                report = gapoc.analyze(text)
+                assert (report.platform.type, report.dof) == (row["type"], row["dof"])
+                checked += 1
+    assert checked >= 2
