@@ -59,6 +59,7 @@ False
 
 from __future__ import annotations
 
+from functools import lru_cache
 from itertools import combinations, permutations
 
 import networkx as nx
@@ -156,7 +157,7 @@ def _swap(writing, i):
     return tuple(new_word), _renumber(leg, perm), _renumber(assembly, perm)
 
 
-def orbit(word, leg, assembly=frozenset()):
+def orbit(word, leg, assembly=frozenset()) -> frozenset:
     """Every writing of one leg chain reached by swapping commuting adjacent joints.
 
     >>> len(orbit(("P", "P", "P"), frozenset()))
@@ -164,7 +165,12 @@ def orbit(word, leg, assembly=frozenset()):
     >>> sorted(w for w, _, _ in orbit(("R", "P", "P"), frozenset({("par", 0, 1)})))
     [('P', 'R', 'P'), ('R', 'P', 'P'), ('R', 'P', 'P')]
     """
-    start = (tuple(word), frozenset(leg), frozenset(assembly))
+    return _orbit(tuple(word), frozenset(leg), frozenset(assembly))
+
+
+@lru_cache(maxsize=None)
+def _orbit(word, leg, assembly):
+    start = (word, leg, assembly)
     seen, todo = {start}, [start]
     while todo:
         writing = todo.pop()
@@ -174,7 +180,7 @@ def orbit(word, leg, assembly=frozenset()):
                 if nxt not in seen:
                     seen.add(nxt)
                     todo.append(nxt)
-    return seen
+    return frozenset(seen)
 
 
 def _sortable(writing):
@@ -184,7 +190,12 @@ def _sortable(writing):
 
 def normal_leg(word, leg, assembly=frozenset()):
     """The least writing of the leg's orbit, as a hashable ``(word, leg, assembly)``."""
-    return min((_sortable(w) for w in orbit(word, leg, assembly)), key=repr)
+    return _normal_leg(tuple(word), frozenset(leg), frozenset(assembly))
+
+
+@lru_cache(maxsize=None)
+def _normal_leg(word, leg, assembly):
+    return min((_sortable(w) for w in _orbit(word, leg, assembly)), key=repr)
 
 
 def mechanism_legs(patterns, assembly) -> list:
@@ -260,6 +271,10 @@ def _leg_below(family, special):
     return best
 
 
+def _joint_counts(legs):
+    return sorted(tuple(sorted(leg[0])) for leg in legs)
+
+
 def is_special_case(family_legs, special_legs) -> bool:
     """Whether ``special_legs`` is ``family_legs`` with extra relations in its legs
     and an assembly at least as strong (legs matched in some order).
@@ -270,8 +285,9 @@ def is_special_case(family_legs, special_legs) -> bool:
     >>> is_special_case(general, square), is_special_case(square, general)
     (True, False)
     """
-    if len(family_legs) != len(special_legs):
-        return False
+    if len(family_legs) != len(special_legs) or \
+            _joint_counts(family_legs) != _joint_counts(special_legs):
+        return False                      # swaps keep the joints of every leg
     table = [[_leg_below(f, s) for s in special_legs] for f in family_legs]
     for order in permutations(range(len(special_legs))):
         marks = [table[i][j] for i, j in enumerate(order)]
