@@ -51,7 +51,8 @@ PAGE_PARAMETERS = {
     "max_kappa": "largest coupling degree κ", "base": "1: every actuator on the base",
     "no_pa": "1: no parallelogram", "no_inactive": "1: no inactive joint",
     "target": "one target only",
-    "sort": "column: order (as written), id, structure, joints, dof, oc, kappa, act, known",
+    "sort": "column: order (as written), id, structure, joints, dof, oc, kappa, inactive, "
+            "act, known",
     "desc": "1: descending", "group": "0: no grouping by family",
     "eager": "1: load every sketch now (tests)",
 }
@@ -113,7 +114,7 @@ function write(){
 }
 function num(el){const v=el.value;return v===''?null:Number(v);}
 function key(r){const s=state.sort;
-  if(s==='structure'||s==='known'||s==='id')return r.dataset[s]||'';
+  if(s==='structure'||s==='known'||s==='id'||s==='inactive')return r.dataset[s]||'';
   const v=r.dataset[s];return v===undefined||v===''?Infinity:Number(v);}
 function apply(){
   const q=$('f-q').value.trim().toLowerCase(),mj=num($('f-max_joints')),mo=num($('f-max_oc')),

@@ -171,6 +171,10 @@ def test_sorting_a_column(browser, site, csv_rows):
     ids = [r["id"] for r in dom.rows]
     assert ids == sorted(ids, key=lambda i: (-oc[i], order[i]))
     assert [oc[i] for i in ids] != sorted(oc[i] for i in ids)         # the order changed
+    inactive = {r["id"]: r["inactive_joints"] for r in csv_rows}
+    dom = _dom(browser, site, "#sort=inactive&group=0")               # a text column
+    ids = [r["id"] for r in dom.rows]
+    assert ids == sorted(ids, key=lambda i: (inactive[i], order[i]))
 
 
 def test_every_sketch_has_a_drawing(browser, site, csv_rows):
