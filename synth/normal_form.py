@@ -43,7 +43,8 @@ writing: orbit for the swaps, isomorphism for the legs.
 
 Both columns hold structure texts separated by `` | ``; a special case
 with several writings is listed as its best writing and the others, joined
-by `` = `` (``3-{-P-P-C-} = 3-{-P-P-P∥R-} = …``).
+by `` = `` (``3-{-P-P-C-} = 3-{-P-P-P∥R-} = …``), and a special case that is
+a mechanism of :mod:`gapoc.catalogue` ends with its name, ``(known: 3-CRR)``.
 
 Examples
 --------
@@ -69,6 +70,7 @@ from networkx.algorithms.isomorphism import (categorical_multiedge_match,
 from gapoc.axis_pattern import PRISMATIC
 
 from .assembly import AssemblyChoice, rotation_classes
+from .naming import known_name
 from .ranking import joints_per_leg, score
 
 __all__ = ["leg_writing", "orbit", "normal_leg", "mechanism_legs", "mechanism_key",
@@ -296,6 +298,16 @@ def is_special_case(family_legs, special_legs) -> bool:
     return False
 
 
+def _known_name(rows) -> str:
+    """The catalogue mechanism that one of the writings ``rows`` of a symmetric chain is."""
+    for row in rows:
+        if isinstance(row["_assembly"], AssemblyChoice):
+            name = known_name(row["_patterns"], row["_assembly"], row["type"])
+            if name:
+                return name
+    return ""
+
+
 def _order(row):
     return (score(row), joints_per_leg(row), str(row["structure"]))
 
@@ -338,7 +350,7 @@ def collapse_rows(pairs):
             entries.append((row, mechanism, mechanism_legs(row["_patterns"], row["_assembly"])))
         else:
             passing.append(id(row))
-    kept = []
+    kept, members = [], {}
     twin_groups = twin_rows = 0
     for group in _twin_groups(entries):
         group.sort(key=lambda entry: _order(entry[0]))
@@ -348,6 +360,7 @@ def collapse_rows(pairs):
             twin_rows += len(group) - 1
             best[0]["variants"] = SEPARATOR.join(str(e[0]["structure"]) for e in group[1:])
         kept.append(best)
+        members[id(best[0])] = [e[0] for e in group]
     families = {id(s[0]): [f for f in kept if f is not s and is_special_case(f[2], s[2])]
                 for s in kept}
     specials = {key for key, found in families.items() if found}
@@ -357,8 +370,10 @@ def collapse_rows(pairs):
         weakest = [f for f in found if not any(is_special_case(g[2], f[2]) for g in found)]
         writings = [str(special[0]["structure"])] + \
             [t for t in special[0]["variants"].split(SEPARATOR) if t]
+        name = _known_name(members[id(special[0])])
+        entry = SAME.join(writings) + (f" (known: {name})" if name else "")
         for family in weakest:
-            listed.setdefault(id(family[0]), []).append(SAME.join(writings))
+            listed.setdefault(id(family[0]), []).append(entry)
     for row, _, _ in kept:
         row["special_cases"] = SEPARATOR.join(listed.get(id(row), []))
     survivors = {id(entry[0]) for entry in kept} - specials

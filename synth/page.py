@@ -42,11 +42,11 @@ import re
 
 from .ranking import actuator_distance, parallelograms
 
-__all__ = ["page_html", "PAGE_PARAMETERS", "STAGES"]
+__all__ = ["page_html", "PAGE_PARAMETERS", "STAGES", "SEARCHED"]
 
 #: address parameters the page reads: name -> what it sets
 PAGE_PARAMETERS = {
-    "q": "text that structure, family, POC or known name must contain",
+    "q": "text that structure, family, POC, known name, variants or special cases must contain",
     "max_joints": "most joints per leg", "max_oc": "most over-constraints",
     "max_kappa": "largest coupling degree κ", "base": "1: every actuator on the base",
     "no_pa": "1: no parallelogram", "no_inactive": "1: no inactive joint",
@@ -56,6 +56,10 @@ PAGE_PARAMETERS = {
     "desc": "1: descending", "group": "0: no grouping by family",
     "eager": "1: load every sketch now (tests)",
 }
+
+#: the columns the page's text search looks in
+SEARCHED = ("structure", "family", "branch_poc", "platform_poc", "known_mechanism", "assembly",
+            "variants", "special_cases")
 
 #: stage counts shown in the summary, in order: key -> label
 STAGES = (("enumerated", "branch patterns enumerated"), ("kept", "branch patterns kept"),
@@ -225,9 +229,7 @@ def _listed(label, text) -> str:
 def _row_html(order, row, families, size, inactive) -> str:
     distance = actuator_distance(row)
     kappa = row.get("coupling_degree")
-    text = " ".join(str(row.get(k) or "") for k in ("structure", "family", "branch_poc",
-                                                    "platform_poc", "known_mechanism",
-                                                    "assembly")).lower()
+    text = " ".join(str(row.get(k) or "") for k in SEARCHED).lower()
     attrs = {"id": row["id"], "order": order, "family": families[row["family"]],
              "target": row["target"], "score": row["score"], "joints": row["joints_per_leg"],
              "dof": row["dof"], "oc": row["over_constraints"],

@@ -122,7 +122,7 @@ def test_a_special_case_needs_an_assembly_at_least_as_strong():
 
 
 def _row(key, assembly, n=3, **values):
-    row = {"structure": key, "branch_structures": key.split("|")[0].replace(".", "-"),
+    row = {"structure": key, "type": "3T0R", "branch_structures": key.split("|")[0].replace(".", "-"),
            "over_constraints": 0, "coupling_degree": 1, "actuation": "",
            "verified": True, "_patterns": [parse_key(key)] * n, "_assembly": assembly}
     row.update(values)
@@ -180,3 +180,12 @@ def test_a_listed_writing_is_the_same_mechanism(synthesis):
                 assert (report.platform.type, report.dof) == (row["type"], row["dof"])
                 checked += 1
     assert checked >= 2
+
+
+def test_a_special_case_keeps_its_catalogue_name():
+    general = AssemblyChoice(((0, "general"), (1, "general")), ())
+    family = _row("P.R.R.R|0.1.1.1|||", general)                      # 3-PRRR
+    crr = _row("R.P.R.R|0.0.0.0|||0-1", AssemblyChoice(((0, "general"),), ()))   # 3-CRR
+    pairs, counts = collapse_rows([(family, None), (crr, None)])
+    assert [r for r, _ in pairs] == [family] and counts["special_cases"] == 1
+    assert family["special_cases"] == "R.P.R.R|0.0.0.0|||0-1 (known: 3-CRR)"

@@ -157,7 +157,7 @@ def test_target_and_text_filters(browser, site, csv_rows):
     dom = _dom(browser, site, "?q=Pa%E2%8A%A5C")                      # "Pa⊥C"
     expected = {r["id"] for r in csv_rows if "pa⊥c" in " ".join(
         r[k] for k in ("structure", "family", "branch_poc", "platform_poc", "known_mechanism",
-                       "assembly")).lower()}
+                       "assembly", "variants", "special_cases")).lower()}
     assert expected and set(_shown(dom)) == expected
 
 
