@@ -34,12 +34,15 @@ writing: orbit for the swaps, isomorphism for the legs.
 
 * **twins** (the same key, confirmed by isomorphism) become one row, the
   best by the practical score (:func:`gapoc.synth.ranking.score`); the
-  other writings go to its ``variants`` column;
+  other writings go to its ``variants`` column (a symmetric writing stays
+  before a mixed one: a mixed row of one chain is a variant of the
+  symmetric row);
 * **special cases**: a row whose legs are the legs of another row with
   extra relations (a proper superset of the leg atoms on a common writing)
   and an assembly at least as strong (a superset of the assembly atoms) is
   listed in the ``special_cases`` column of each of its weakest such rows
-  (its families) and is no row of its own.
+  (its families) and is no row of its own; a symmetric row is listed under
+  symmetric families only, so ``mixed`` leaves the symmetric rows as they are.
 
 Both columns hold structure texts separated by `` | ``; a special case
 with several writings is listed as its best writing and the others, joined
@@ -298,6 +301,10 @@ def is_special_case(family_legs, special_legs) -> bool:
     return False
 
 
+def _is_mixed(row) -> bool:
+    return not isinstance(row["_assembly"], AssemblyChoice)
+
+
 def _known_name(rows) -> str:
     """The catalogue mechanism that one of the writings ``rows`` of a symmetric chain is."""
     for row in rows:
@@ -353,7 +360,7 @@ def collapse_rows(pairs):
     kept, members = [], {}
     twin_groups = twin_rows = 0
     for group in _twin_groups(entries):
-        group.sort(key=lambda entry: _order(entry[0]))
+        group.sort(key=lambda entry: (_is_mixed(entry[0]), _order(entry[0])))
         best = group[0]
         if len(group) > 1:
             twin_groups += 1
@@ -361,7 +368,8 @@ def collapse_rows(pairs):
             best[0]["variants"] = SEPARATOR.join(str(e[0]["structure"]) for e in group[1:])
         kept.append(best)
         members[id(best[0])] = [e[0] for e in group]
-    families = {id(s[0]): [f for f in kept if f is not s and is_special_case(f[2], s[2])]
+    families = {id(s[0]): [f for f in kept if f is not s and is_special_case(f[2], s[2])
+                           and _is_mixed(f[0]) <= _is_mixed(s[0])]
                 for s in kept}
     specials = {key for key, found in families.items() if found}
     listed = {}

@@ -21,6 +21,7 @@ from gapoc.notation import build_mechanism, parse_structure
 from gapoc.exact import cross, dot, is_zero, rank, sub
 from gapoc.mechanism import branch_pairs
 from gapoc.synth.assembly import assembly_options, assembly_text
+from gapoc.synth.normal_form import SAME, SEPARATOR
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.targets import parse_target
 
@@ -60,6 +61,25 @@ def run(synthesis, target):
     return synthesis(target, **RUNS[target])
 
 
+def _special_entries(result):
+    """``(writings, name)`` of every special case listed under a row (the normal form)."""
+    out = []
+    for row in result.rows:
+        for entry in row["special_cases"].split(SEPARATOR):
+            if entry:
+                text, _, name = entry.partition(" (known: ")
+                out.append((text.split(SAME), name.rstrip(")")))
+    return out
+
+
+def _writings(result) -> set:
+    """Every structure text of the catalogue: rows, their variants, their special cases."""
+    texts = {row["structure"] for row in result.rows}
+    texts |= {t for row in result.rows for t in row["variants"].split(SEPARATOR) if t}
+    texts |= {t for writings, _ in _special_entries(result) for t in writings}
+    return texts
+
+
 @pytest.mark.parametrize("target", sorted(RUNS))
 def test_verified_non_empty_catalogue(target, synthesis):
     result = run(synthesis, target)
@@ -73,14 +93,16 @@ def test_verified_non_empty_catalogue(target, synthesis):
 @pytest.mark.parametrize("target, structure",
                          [(t, s) for t, items in EXPECTED_STRUCTURES.items() for s in items])
 def test_known_structures_are_found(target, structure, synthesis):
-    found = [row["structure"] for row in run(synthesis, target).rows]
-    assert structure in found, f"{structure} not among {len(found)} rows of {target}"
+    found = _writings(run(synthesis, target))
+    assert structure in found, f"{structure} not among the {len(found)} writings of {target}"
 
 
 @pytest.mark.parametrize("target, name",
                          [(t, n) for t, names in EXPECTED_NAMES.items() for n in names])
 def test_known_mechanisms_are_named(target, name, synthesis):
-    names = {row["known_mechanism"] for row in run(synthesis, target).rows}
+    result = run(synthesis, target)
+    names = {row["known_mechanism"] for row in result.rows}
+    names |= {known for _, known in _special_entries(result)}
     assert name in names, f"{name} not named among the rows of {target}: {sorted(names - {''})}"
 
 
@@ -163,10 +185,19 @@ def _concurrent(lines) -> bool:
                          [(t, n) for t, names in EXPECTED_NAMES.items() for n in names])
 def test_named_rows_are_instances_of_the_named_mechanism(target, name, synthesis):
     """Some row named ``name`` has a structure the named mechanism actually honours."""
-    rows = [row for row in run(synthesis, target).rows
+    result = run(synthesis, target)
+    rows = [row for row in result.rows
             if row["known_mechanism"] == name and not isinstance(row["_key"], tuple)]
-    assert rows, f"no row of {target} is named {name}"
     mechanism = catalogue.load_named(name)
+    if not rows:              # a special case under its family: its writings have its motion
+        special = [w for w, known in _special_entries(result) if known == name]
+        assert special, f"no row or special case of {target} is named {name}"
+        named = analyze(mechanism, at_configuration=False)
+        for writings in special:
+            built = analyze(build_mechanism(writings[0], seed=5), at_configuration=False)
+            assert (built["platform"]["type"], built["dof"]) == \
+                (named["platform"]["type"], named["dof"]), writings[0]
+        return
     reasons = {}
     for row in rows:
         pattern = parse_key(row["_key"])

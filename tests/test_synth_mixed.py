@@ -24,6 +24,7 @@ from gapoc.synth.library import build_library
 from gapoc.synth.mixed import (MixedAssembly, class_members, is_weaker_mixed,
                                mixed_assembly_options, mixed_leg_sets, mixed_structure,
                                mixed_structure_value, poc_class)
+from gapoc.synth.normal_form import SAME, SEPARATOR
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.search import branch_candidates, mechanism_numbers
 
@@ -54,7 +55,11 @@ def test_mixed_rows_exist_and_are_verified(mixed_run):
     target, result = mixed_run
     rows = _mixed_rows(result)
     assert rows, f"no mixed row for {target}"
-    assert result.counts["mixed_accepted"] == len(rows) + sum(
+    listed = {w for r in result.rows for column in ("variants", "special_cases")
+              for t in r[column].split(SEPARATOR) if t
+              for w in t.split(" (known: ")[0].split(SAME)}
+    merged = [t for t in listed if "+" in t]     # mixed writings of another row's chain
+    assert result.counts["mixed_accepted"] == len(rows) + len(merged) + sum(
         1 for r in result.rejected if isinstance(r["_key"], tuple))
     for row in rows:
         assert row["verified"] and row["type"] == target and row["dof"] == sum(
