@@ -34,15 +34,19 @@ writing: orbit for the swaps, isomorphism for the legs.
 
 * **twins** (the same key, confirmed by isomorphism) become one row, the
   best by the practical score (:func:`gapoc.synth.ranking.score`); the
-  other writings go to its ``variants`` column (a symmetric writing stays
-  before a mixed one: a mixed row of one chain is a variant of the
-  symmetric row);
+  other writings go to its ``variants`` column;
 * **special cases**: a row whose legs are the legs of another row with
   extra relations (a proper superset of the leg atoms on a common writing)
   and an assembly at least as strong (a superset of the assembly atoms) is
   listed in the ``special_cases`` column of each of its weakest such rows
-  (its families) and is no row of its own; a symmetric row is listed under
-  symmetric families only, so ``mixed`` leaves the symmetric rows as they are.
+  (its families) and is no row of its own.
+
+A mixed row stands for its multiset of leg classes (its ``leg_classes``
+column: any member of a class can replace its leg), so mixed rows are
+compared with mixed rows only and symmetric rows with symmetric rows: a
+mixed row whose representative legs happen to be one chain stays, and
+``mixed`` leaves the symmetric rows as they are.  :func:`same_mechanism`
+still tells that such a row and the symmetric row are one mechanism.
 
 Both columns hold structure texts separated by `` | ``; a special case
 with several writings is listed as its best writing and the others, joined
@@ -324,7 +328,7 @@ def _twin_groups(entries):
     by graph isomorphism (the two must agree; the split is a safeguard)."""
     by_key = {}
     for entry in entries:
-        by_key.setdefault(mechanism_key(entry[2]), []).append(entry)
+        by_key.setdefault((_is_mixed(entry[0]), mechanism_key(entry[2])), []).append(entry)
     groups = []
     for members in by_key.values():
         split = []
@@ -360,7 +364,7 @@ def collapse_rows(pairs):
     kept, members = [], {}
     twin_groups = twin_rows = 0
     for group in _twin_groups(entries):
-        group.sort(key=lambda entry: (_is_mixed(entry[0]), _order(entry[0])))
+        group.sort(key=lambda entry: _order(entry[0]))
         best = group[0]
         if len(group) > 1:
             twin_groups += 1
@@ -369,7 +373,7 @@ def collapse_rows(pairs):
         kept.append(best)
         members[id(best[0])] = [e[0] for e in group]
     families = {id(s[0]): [f for f in kept if f is not s and is_special_case(f[2], s[2])
-                           and _is_mixed(f[0]) <= _is_mixed(s[0])]
+                           and _is_mixed(f[0]) == _is_mixed(s[0])]
                 for s in kept}
     specials = {key for key, found in families.items() if found}
     listed = {}

@@ -189,3 +189,17 @@ def test_a_special_case_keeps_its_catalogue_name():
     pairs, counts = collapse_rows([(family, None), (crr, None)])
     assert [r for r, _ in pairs] == [family] and counts["special_cases"] == 1
     assert family["special_cases"] == "R.P.R.R|0.0.0.0|||0-1 (known: 3-CRR)"
+
+
+def test_a_mixed_row_is_compared_with_mixed_rows_only():
+    """A mixed row stands for its leg classes: it stays beside the symmetric row of its
+    chain, and two mixed writings of one chain are one row."""
+    leg, other = "P.P.P.R|0.1.2.0|||", "P.P.P.R|0.1.2.1|||"      # R ∥ P1, R ∥ P2: one chain
+    symmetric = _row(leg, AssemblyChoice(((0, "parallel"),), ()), n=4)
+    mixed = _row(leg, MixedAssembly("parallel"), n=4, structure="A")
+    mixed["_patterns"] = [parse_key(leg)] * 2 + [parse_key(other)] * 2
+    swapped = _row(leg, MixedAssembly("parallel"), n=4, structure="B")
+    swapped["_patterns"] = [parse_key(other)] * 2 + [parse_key(leg)] * 2
+    pairs, counts = collapse_rows([(symmetric, None), (mixed, None), (swapped, None)])
+    assert [r for r, _ in pairs] == [symmetric, mixed]
+    assert mixed["variants"] == "B" and counts["twin_rows"] == 1

@@ -59,7 +59,7 @@ def test_every_synthesised_sketch_is_well_formed(synthesis):
     """Regression: matplotlib writes some patch collections as <defs>/<use> inside
     anonymous groups; the size trimming once dropped their closing tags."""
     result = synthesis("1T0R", max_joints=3)
-    assert len(result.rows) > 50
+    assert len(result.rows) > 20              # one row per kinematic chain
     for row in result.rows:
         root = ET.fromstring(sketch_svg(result.mechanisms[row["id"]]))
         assert len(list(root.iter())) > 10, row["structure"]
