@@ -29,6 +29,7 @@ from .exact import null_space, primitive
 from .mechanism import Branch, Joint, Mechanism
 from .notation_parser import parse_structure
 from .notation_printer import format_structure
+from .genericity import DIRECTION_KINDS, describe, implies, relations_holding, unstated_relations
 from .structure import JOINT_AXES, Conflict, Structure, joint_name, plan_structure
 
 __all__ = ["build_mechanism"]
@@ -51,10 +52,10 @@ _POSITION_BOUND = 9
 
 def _random_vector(basis, rng, bound):
     """A non-zero random integer combination of ``basis``, as primitive integers."""
+    basis = [b if all(isinstance(x, int) for x in b) else primitive(b) for b in basis]
     while True:
         coefficients = [rng.randint(-bound, bound) for _ in basis]
-        v = tuple(sum((c * b[i] for c, b in zip(coefficients, basis)), Fraction(0))
-                  for i in range(len(basis[0])))
+        v = tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3))
         if any(v):
             return primitive(v)
 
@@ -116,7 +117,7 @@ def _fits(key, vector, drawn, neighbours, virtual):
     return True
 
 
-def _direction_order(plan, rng=None):
+def _direction_order(plan, rng=None, named_first=False):
     """The order to draw parallel groups in: maximum-cardinality search.
 
     Next is the group with the most ⊥ neighbours drawn already; among those,
@@ -126,7 +127,10 @@ def _direction_order(plan, rng=None):
     first rule is broken at random instead.  Drawing a group right after
     what it must be ⊥ to keeps the instance as general as the relations
     allow: in ``3-{-R⊥P-S-}[1⊥d]`` d comes second and the other R axes stay
-    free in its normal plane.
+    free in its normal plane.  ``named_first`` draws the named directions
+    first, then the groups with the most ⊥ neighbours: in
+    ``3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]`` every P is ⊥ d and ⊥ d2, and drawing the P's
+    before d2 would leave d2 no choice but d.
     """
     neighbours, _ = _direction_entities(plan)
     roots = sorted(plan.resolved.groups)
@@ -138,6 +142,8 @@ def _direction_order(plan, rng=None):
             return (drawn[r], tie[r])
     else:
         def priority(r):
+            if named_first:     # named directions, then the groups with most ⊥ neighbours
+                return (r in plan.virtual, len(neighbours[r]), -rank[r])
             return (drawn[r], r not in plan.virtual, len(neighbours[r]), -rank[r])
     drawn = {r: 0 for r in roots}
     order, remaining = [], set(roots)
@@ -203,120 +209,72 @@ def _point_entities(plan):
 
 
 def _draw_positions(plan, directions, rng):
-    """Exact points: a random solution of the linear incidence conditions."""
+    """Exact points: a random solution of the linear incidence conditions.
+
+    The unknowns are the common points (a line through one is based there);
+    a line through two or more of them ties them (``(P2 − P1) × d = 0``), and
+    only then is a linear system solved.  Every other line gets a random base.
+    """
     resolved = plan.resolved
     lines = sorted(resolved.lines)
     entities = _point_entities(plan)
-    column = {root: 3 * i for i, root in enumerate(lines)}
-    offset = 3 * len(lines)
-    ncols = offset + 3 * len(entities)
+    through = {root: [e for e, (point, _) in enumerate(entities) if root in point]
+               for root in lines}
+    ncols = 3 * len(entities)
     rows = []
-    for e, (point, _) in enumerate(entities):
-        for root in sorted(point):
-            d = directions[resolved.direction[root]]
-            # (P − B) × d = 0, one row per component
+    for root in lines:
+        d = directions[resolved.direction[root]]
+        first = through[root][:1]
+        for e in through[root][1:]:
+            # (P_e − P_first) × d = 0, one row per component
             for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-                row = [Fraction(0)] * ncols
-                # component i of x × d is x_j d_k − x_k d_j
-                for var, sign in ((offset + 3 * e, 1), (column[root], -1)):
+                row = [0] * ncols
+                for var, sign in ((3 * e, 1), (3 * first[0], -1)):
                     row[var + j] += sign * d[k]
                     row[var + k] -= sign * d[j]
                 rows.append(row)
-    basis = null_space(rows, ncols) if rows else tuple(
-        tuple(Fraction(int(i == c)) for i in range(ncols)) for c in range(ncols))
-    values = [Fraction(0)] * ncols
-    for vector in basis:
-        c = rng.randint(-_POSITION_BOUND, _POSITION_BOUND)
-        if c:
-            values = [x + c * y for x, y in zip(values, vector)]
-
-    def point(start):
-        return tuple(values[start:start + 3])
-
-    points = [point(offset + 3 * e) for e in range(len(entities))]
+    if rows:
+        values = [Fraction(0)] * ncols
+        for vector in null_space(rows, ncols):
+            c = rng.randint(-_POSITION_BOUND, _POSITION_BOUND)
+            if c:
+                values = [x + c * y for x, y in zip(values, vector)]
+    else:
+        values = [rng.randint(-_POSITION_BOUND, _POSITION_BOUND) for _ in range(ncols)]
+    points = [tuple(values[3 * e:3 * e + 3]) for e in range(len(entities))]
+    free = {root: tuple(rng.randint(-_POSITION_BOUND, _POSITION_BOUND) for _ in range(3))
+            for root in lines if not through[root]}
     # a line through a common point is based there: the same line, simpler numbers
-    bases = {root: next((points[e] for e, (through, _) in enumerate(entities) if root in through),
-                        point(column[root])) for root in lines}
-    used = [x for p in list(bases.values()) + points for x in p]
-    # one homothety about the origin makes every coordinate a small integer
-    denominator = math.lcm(*(x.denominator for x in used)) if used else 1
-    common = math.gcd(*(int(x * denominator) for x in used)) if used else 1
-    factor = Fraction(denominator, common or 1)
-
-    def integral(p):
-        return tuple(int(x * factor) for x in p)
-
-    return ({root: integral(p) for root, p in bases.items()}, entities,
-            [integral(p) for p in points])
+    bases = {root: points[through[root][0]] if through[root] else free[root] for root in lines}
+    if rows:
+        # one homothety about the origin makes every coordinate a small integer
+        used = [x for p in list(bases.values()) + points for x in p]
+        denominator = math.lcm(*(Fraction(x).denominator for x in used)) if used else 1
+        common = math.gcd(*(int(x * denominator) for x in used)) if used else 1
+        factor = Fraction(denominator, common or 1)
+        bases = {root: tuple(int(x * factor) for x in p) for root, p in bases.items()}
+        points = [tuple(int(x * factor) for x in p) for p in points]
+    return bases, entities, points
 
 
-def _accidental(plan, directions, cranks, bases, entities, points):
-    """Every relation that holds in the drawn geometry but was not stated.
+def _accidental(plan, geometry, pitches):
+    """The instance of one draw and every relation it has that was not stated.
 
-    Returns ``{key: (level, message)}``; ``level`` is ``"direction"`` for
-    relations among directions alone (parallel, perpendicular, coplanar),
-    ``"position"`` for the others.
+    The check is :func:`gapoc.genericity.unstated_relations`, measured on
+    the built mechanism, plus one relation of the plan alone: a named
+    direction no axis follows (every axis ⊥ it) parallel to an axis group
+    or another named direction would state more than asked.  Returns
+    ``(mechanism, {relation: (level, relation to describe)})``.
     """
-    resolved, name = plan.resolved, plan.name
-    neighbours, _ = _direction_entities(plan)
-    found = {}
-
-    def note(level, key, message):
-        found.setdefault(key, (level, message))
-
-    vectors = [(r, directions[r]) for r in sorted(resolved.groups) if r not in plan.virtual]
-    vectors += sorted(cranks.items())
-    for (k1, v1), (k2, v2) in combinations(vectors, 2):
-        if not any(_cross(v1, v2)):
-            note("direction", ("∥", k1, k2), f"{name(k1)} ∥ {name(k2)}")
-            continue
-        stated = k2 in neighbours[k1] or k1 in neighbours[k2]
-        if (_dot(v1, v2) == 0) != stated:
-            note("direction", ("⊥", k1, k2), f"{name(k1)} ⊥ {name(k2)}")
-    # a named direction no axis follows (every axis ⊥ it) must still be a direction of
-    # its own: parallel to another named direction or to an axis group it would state more
+    mechanism = _mechanism(plan, *geometry, pitches, "instance")
+    found = {relation: (level, relation)
+             for relation, level in unstated_relations(plan, mechanism).items()}
+    directions = geometry.directions
     for r in sorted(plan.virtual):
-        for k, v in [(g, directions[g]) for g in sorted(resolved.groups) if g != r]:
-            if not any(_cross(directions[r], v)) and ("∥", k, r) not in found:
-                note("direction", ("∥named", r, k), f"{name(r)} ∥ {name(k)}")
-    for (k1, v1), (k2, v2), (k3, v3) in combinations(vectors, 3):
-        if _det(v1, v2, v3) == 0 and not (neighbours[k1] & neighbours[k2] & neighbours[k3]):
-            note("direction", ("coplanar", k1, k2, k3),
-                 f"the directions of {name(k1)}, {name(k2)} and {name(k3)} are coplanar")
-    lines = sorted(resolved.lines)
-    meets = [point for point, _ in entities]
-    for l1, l2 in combinations(lines, 2):
-        d1, d2 = directions[resolved.direction[l1]], directions[resolved.direction[l2]]
-        gap = _sub(bases[l2], bases[l1])
-        if not any(_cross(d1, d2)):
-            if not any(_cross(gap, d1)):
-                note("position", ("coaxial", l1, l2), f"{name(l1)} and {name(l2)} are coaxial")
-        elif _dot(gap, _cross(d1, d2)) == 0 and not any(l1 in p and l2 in p for p in meets):
-            note("position", ("meet", l1, l2), f"{name(l1)} and {name(l2)} intersect")
-
-    def label(e):
-        point, s_joints = entities[e]
-        if s_joints and not point:
-            return "the centre of " + ", ".join(joint_name(plan.structure, *s)
-                                                for s in s_joints)
-        return "the common point of " + ", ".join(
-            [name(k) for k in sorted(point)] + [joint_name(plan.structure, *s) for s in s_joints])
-
-    for e1, e2 in combinations(range(len(entities)), 2):
-        if points[e1] == points[e2]:
-            note("position", ("same", e1, e2), f"{label(e1)} and {label(e2)} are the same point")
-    for e, (point, _) in enumerate(entities):
-        for root in lines:
-            d = directions[resolved.direction[root]]
-            if root not in point and not any(_cross(_sub(points[e], bases[root]), d)):
-                note("position", ("through", root, e), f"{name(root)} passes through {label(e)}")
-    for e1, e2, e3 in combinations(range(len(entities)), 3):
-        if not any(_cross(_sub(points[e2], points[e1]), _sub(points[e3], points[e1]))):
-            sets = [entities[e][0] for e in (e1, e2, e3)]
-            if not (sets[0] & sets[1] & sets[2]):
-                note("position", ("collinear", e1, e2, e3),
-                     f"{label(e1)}, {label(e2)} and {label(e3)} are collinear")
-    return found
+        for k in sorted(plan.resolved.groups):
+            if k != r and not any(_cross(directions[r], directions[k])):
+                found.setdefault(("∥named", r, k), ("direction", ("∥", r, k)))
+    return mechanism, found
 
 
 def _mechanism(plan, directions, cranks, bases, entities, points, pitches, name):
@@ -424,22 +382,22 @@ def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None
         raise NotationError(f"contradictory relations: {conflict}") from None
     text = format_structure(structure)
     rng = random.Random(seed)
-    geometry, found, problems = _search(plan, rng)
-    if geometry is None:
+    pitches = _draw_pitches(structure, rng)
+    mechanism, found, problems = _search(plan, rng, pitches)
+    if mechanism is None:
         worst = max(problems, key=problems.get)
+        count = problems[worst]
+        worst = worst if isinstance(worst, str) else describe(plan, worst)
         if worst.startswith("the perpendicular relations"):
             advice = "change the relations"
         else:
             advice = ("the stated relations may force it (then state it), or ask for lines the "
                       "builder cannot draw (such as three lines meeting pairwise at three "
                       "points)")
-        raise NotationError(f"cannot build a generic instance of {text!r}: in {problems[worst]} "
+        raise NotationError(f"cannot build a generic instance of {text!r}: in {count} "
                             f"of {_ATTEMPTS} draws {worst}; {advice}")
-    pitches = {(b, j): Fraction(rng.choice((-1, 1)) * rng.randint(1, 9), rng.randint(1, 4))
-               for b, pattern in enumerate(structure.branches)
-               for j, letter in enumerate(pattern.joints) if letter == "H"}
-    mechanism = _mechanism(plan, *geometry, pitches, text if name is None else name)
-    return replace(mechanism, notes=_implied_note(found))
+    mechanism = replace(mechanism, name=text if name is None else name)
+    return replace(mechanism, notes=_implied_note(plan, mechanism, found))
 
 
 class _Geometry(NamedTuple):
@@ -453,7 +411,7 @@ class _Geometry(NamedTuple):
     points: list        # integer coordinates of each entity
 
 
-def _search(plan, rng):
+def _search(plan, rng, pitches):
     """Draw until an instance has no unstated relation, or only forced ones.
 
     Returns ``(geometry, implied relations, problems seen)``; ``geometry`` is
@@ -464,7 +422,7 @@ def _search(plan, rng):
     """
     problems, best, draws = {}, None, 0
     for k in range(_ORDERS):
-        order = _direction_order(plan, rng if k else None)
+        order = _direction_order(plan, rng if k > 1 else None, named_first=k == 1)
         evidence = []
         while draws < _ATTEMPTS and len(evidence) < _DRAWS_PER_ORDER:
             draws += 1
@@ -473,44 +431,104 @@ def _search(plan, rng):
                 # the perpendicular relations got stuck in this order: try another
                 problems[problem] = problems.get(problem, 0) + 1
                 break
-            bases, entities, points = _draw_positions(plan, directions, rng)
-            found = _accidental(plan, directions, cranks, bases, entities, points)
-            geometry = _Geometry(directions, cranks, bases, entities, points)
+            geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
+            mechanism, found = _accidental(plan, geometry, pitches)
             if not found:
-                return geometry, {}, problems
-            evidence.append(found)
-            implied = _implied(evidence)
-            if implied and set(found) <= set(implied):
-                if best is None or _cost(found) < _cost(best[1]):
-                    best = (geometry, found)
+                return mechanism, {}, problems
+            evidence.append((found, mechanism))
+            implied = set(_implied([f for f, _ in evidence]))
+            # any draw so far whose relations are all implied (the others had accidents too)
+            clean = [(f, m) for f, m in evidence if implied and set(f) <= implied]
+            if clean:
+                found, mechanism = min(clean, key=lambda fm: _cost(plan, fm[0]))
+                if best is None or _cost(plan, found) < _cost(plan, best[1]):
+                    best = (mechanism, found)
                 break
-            for _, message in found.values():
-                problems[message] = problems.get(message, 0) + 1
+            for _, relation in found.values():
+                problems[relation] = problems.get(relation, 0) + 1
         if draws >= _ATTEMPTS or (best is not None and k + 1 >= _ORDERS_WHEN_FORCED
-                                  and not _cost(best[1])[0]):
+                                  and not _cost(plan, best[1])[0]):
             break
     if best is not None:
         return best[0], best[1], problems
     return None, None, problems
 
 
-def _cost(found):
+def _draw_pitches(structure, rng):
+    """A pitch for every H, no two equal (equal pitches on parallel H lose a translation)."""
+    pitches, used = {}, set()
+    for b, pattern in enumerate(structure.branches):
+        for j, letter in enumerate(pattern.joints):
+            if letter == "H":
+                pitch = None
+                while pitch is None or pitch in used:
+                    pitch = Fraction(rng.choice((-1, 1)) * rng.randint(1, 9), rng.randint(1, 4))
+                used.add(pitch)
+                pitches[(b, j)] = pitch
+    return pitches
+
+
+def _collapsed(plan, found):
+    """The relations found, one per relation between parallel groups (or lines): the
+    measured relations are between axes, and a relation of two groups holds between
+    every axis of one and every axis of the other.  ``{group relation: message}``."""
+    resolved = plan.resolved
+
+    def root(kind, key):
+        if kind in ("∥", "⊥", "coplanar", "∥named"):
+            return resolved.direction.get(key, key)
+        return resolved.line.get(key, key)
+
+    out = {}
+    for relation in sorted(found, key=repr):
+        kind = relation[0]
+        roots = tuple(sorted({root(kind, k) for k in relation[1:]}, key=repr))
+        if (kind,) + roots not in out:
+            out[(kind,) + roots] = describe(plan, found[relation][1])
+    return out
+
+
+def _cost(plan, found):
     """How special an instance with implied relations is: first the named directions
     parallel to something (two names mean two directions: ``[1∥d, 2⊥d2]`` where d2 ∥ d
-    would also solve the relations), then the number of relations."""
-    return sum(1 for key in found if key[0] == "∥named"), len(found)
+    would also solve the relations), then the number of relations between groups."""
+    return sum(1 for key in found if key[0] == "∥named"), len(_collapsed(plan, found))
 
 
-def _implied_note(found):
-    """The mechanism's note on implied relations (coplanarity that a ∥ explains left out)."""
+def _implied_note(plan, mechanism, found):
+    """The mechanism's note on implied relations, one per relation between groups.
+
+    Left out as consequences of the others: a right angle of an axis implied
+    parallel to one at that right angle (``x ∥ z``, ``z ⊥ y``), and coplanar
+    directions all ⊥ one direction.
+    """
     if not found:
         return ()
-    parallel = {frozenset(key[1:]) for key in found if key[0] == "∥"}
-    shown = [found[key][1] for key in sorted(found, key=repr)
-             if not (key[0] == "coplanar" and
-                     any(frozenset(p) in parallel for p in combinations(key[1:], 2)))]
+    holds = relations_holding(mechanism)
+    parallel = {}
+    for relation in found:
+        if relation[0] == "∥":
+            parallel.setdefault(relation[1], set()).add(relation[2])
+            parallel.setdefault(relation[2], set()).add(relation[1])
+    perpendicular = {}
+    for relation in holds:
+        if relation[0] == "⊥":
+            perpendicular.setdefault(relation[1], set()).add(relation[2])
+            perpendicular.setdefault(relation[2], set()).add(relation[1])
+
+    def explained(relation):
+        kind, keys = relation[0], relation[1:]
+        if kind == "⊥":
+            x, y = keys
+            return bool(parallel.get(x, set()) & perpendicular.get(y, set()) or
+                        parallel.get(y, set()) & perpendicular.get(x, set()))
+        if kind == "coplanar":
+            return bool(set.intersection(*(perpendicular.get(k, set()) for k in keys)))
+        return False
+
+    shown = {r: v for r, v in found.items() if not explained(r)} or found
     return ("relations implied by the structure, true in every instance: " +
-            "; ".join(shown),)
+            "; ".join(_collapsed(plan, shown).values()),)
 
 
 def _implied(evidence):
@@ -525,8 +543,7 @@ def _implied(evidence):
     """
     if len(evidence) < _EVIDENCE:
         return ()
-    common = set(evidence[0])
-    for found in evidence[1:]:
-        common &= set(found)
-    return tuple(key for key in common if evidence[0][key][0] == "direction")
-
+    candidates = set().union(*evidence)
+    return tuple(r for r in sorted(candidates, key=repr)
+                 if (r[0] in DIRECTION_KINDS or r[0] == "∥named")
+                 and all(implies(found, r) for found in evidence))

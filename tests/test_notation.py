@@ -267,9 +267,12 @@ def test_assembly_can_make_axes_of_different_branches_one_line():
     centres = {b.joints[1].point for b in m.branches}
     first_axes = {b.joints[1].axes[0] for b in m.branches}
     assert len(centres) == 1 and len(first_axes) == 1     # U·1a of every leg: one line
-    # axis 1 of every leg ⊥ d and ⊥ d2 (through axis 2): the instance has d ∥ d2 and says so
+    # axis 1 of every leg ⊥ d and ⊥ d2 (through axis 2): d ∥ d2 would also solve it, but
+    # two names are two directions, so every axis 1 is d × d2, and the instance says so
     assert m.notes == ("relations implied by the structure, true in every instance: "
-                       "direction d ∥ axis 2 of branch 1 (U12a)",)
+                       "axis 1 of branch 1 (P11) ∥ axis 1 of branch 2 (P21); "
+                       "axis 1 of branch 1 (P11) ∥ axis 1 of branch 3 (P31); "
+                       "axis 1 of branch 2 (P21) ∥ axis 1 of branch 3 (P31)",)
     with pytest.raises(NotationError, match="unless they are coaxial"):
         parse_structure("2-{-R-R-R-}[1∥d, 3∥d, 1,3@o]")     # inside one branch: say coaxial
 
@@ -558,7 +561,7 @@ def test_empty_text_and_wrong_types():
 def test_impossible_or_forcing_relations_are_refused_when_building():
     with pytest.raises(NotationError, match="cannot all hold in space"):
         build_mechanism("R⊥R⊥R⊥R; 1⊥3, 2⊥4, 1⊥4")       # four mutually ⊥ directions
-    with pytest.raises(NotationError, match="are the same point"):
+    with pytest.raises(NotationError, match="pass through one point"):
         # three lines meeting pairwise at three points: the builder draws directions first
         build_mechanism("R-R-R; concurrent(1,2), concurrent(2,3), concurrent(1,3)")
     with pytest.raises(NotationError, match="contradictory relations"):
