@@ -30,21 +30,18 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from typing import NamedTuple
-from itertools import combinations, product
+from itertools import product
 
 from gapoc.axis_pattern import AxisPattern
-from gapoc.exact import cross, is_zero
-from gapoc.mechanism import Mechanism, branch_pairs
+from gapoc.mechanism import Mechanism
 
 from gapoc.notation_printer import format_structure
 from gapoc.structure import SYMBOL, Structure, merge_conditions
 from gapoc.structure import Assembly as Condition
 
-from .instances import build_branch, random_direction
 from .patterns import axis_numbers
 
-__all__ = ["AssemblyChoice", "LegPlacement", "assembly_options", "is_weaker", "stated_conditions",
+__all__ = ["AssemblyChoice", "assembly_options", "is_weaker", "stated_conditions",
            "condition_text", "assembly_text", "assembly_words", "build_parallel_mechanism",
            "build_mixed_mechanism", "structure_notation", "structure_value",
            "DIRECTION_CONDITIONS", "CONDITION_RANK", "rotation_classes"]
@@ -205,126 +202,48 @@ def build_parallel_mechanism(pattern: AxisPattern, branches: int, assembly: Asse
                              expected=None) -> Mechanism | None:
     """A generic instance: ``branches`` copies of ``pattern`` placed as ``assembly`` says.
 
-    ``expected`` are the branch's generic POC numbers (dim, rotations,
-    translations, translation_span); a leg that falls short of them (an
-    accidentally special instance, e.g. three coplanar P) is drawn again.
-    So is the whole mechanism when its legs are related in a way the
-    assembly does not state (:func:`unstated_across_legs`), unless every
-    draw shows it (the stated conditions force it).  Returns None when the
-    conditions cannot be met together.
+    The notation's one builder on :func:`structure_value`
+    (:func:`gapoc.generic_builder.build_mechanism`, its check
+    :func:`gapoc.genericity.unstated_relations` on every leg and across
+    legs).  ``expected`` are the branch's generic POC numbers (dim,
+    rotations, translations, translation_span); an instance with a leg short
+    of them is drawn again.  Returns None when the conditions cannot be met
+    together (or only with every leg on the same lines: one leg repeated).
     """
-    rng = random.Random(seed)
-    common_direction = {c: random_direction(rng) for c, cond in assembly.directions
-                        if cond != "general"}
-    common_point = {g: tuple(rng.randint(-6, 6) for _ in range(3))
-                    for g, cond in assembly.centres if cond == "common"}
-    directions = {c: common_direction[c] for c, cond in assembly.directions
-                  if cond == "parallel"}
-    normal_to = {c: common_direction[c] for c, cond in assembly.directions if cond == "normal"}
-    stated = {c: cond for c, cond in assembly.directions}
-    common = {g for g, cond in assembly.centres if cond == "common"}
-
-    def fixed_normals(c):
-        """How many common directions a class is held ⊥ to in every leg (its own d, or
-        the d of a class it is ⊥ to that is ∥ d)."""
-        held = sum(1 for a, b in pattern.perpendicular if c in (a, b)
-                   and stated.get(b if a == c else a) == "parallel")
-        return held + (stated.get(c) == "normal")
-
-    def stated_parallel(c):
-        if stated.get(c) == "parallel" or fixed_normals(c) >= 2:
-            return ("class", c)
-        return None
-
-    def ranks(c):
-        if stated.get(c) == "parallel":
-            return 1
-        return min(branches, max(1, 3 - fixed_normals(c)))
-
-    built = None
-    for _ in range(_ASSEMBLY_ATTEMPTS):
-        built = _draw_legs([pattern] * branches, rng, expected and [expected] * branches,
-                           lambda b: LegPlacement(directions, normal_to, common_point))
-        if built is None:
-            return None
-        if not unstated_across_legs([pattern] * branches, built,
-                                    lambda b, c: stated_parallel(c),
-                                    lambda b, g: ("group", g) if g in common else None, ranks):
-            break
-    if _legs_coincide(built):
-        return None
-    return Mechanism(name, tuple(built))
+    structure = structure_value(pattern, branches, assembly)
+    return _build(structure, seed, name, expected and [expected] * branches)
 
 
-#: whole-mechanism draws before a relation between legs is taken as forced
-_ASSEMBLY_ATTEMPTS = 8
+#: instances drawn before a leg short of its generic numbers means the conditions force it
+_DRAWS = 4
 
 
-class LegPlacement(NamedTuple):
-    """What the assembly fixes in one leg, as :func:`~gapoc.synth.instances.build_branch`
-    takes it: class -> direction, class -> a direction it is ⊥ to, group -> centre."""
+def _build(structure, seed, name, expected):
+    """The first instance of ``structure`` whose legs have the ``expected`` numbers.
 
-    directions: dict
-    normal_to: dict
-    centres: dict
+    Seeds are ``seed`` and then numbers drawn from ``random.Random(seed)``:
+    a pure function of the caller's seed.
+    """
+    from gapoc.errors import NotationError
+    from gapoc.generic_builder import build_mechanism
 
-
-def _draw_legs(patterns, rng, expected, conditions):
-    """One leg per pattern; ``conditions(b)`` gives the :class:`LegPlacement` of leg b."""
     from .branches import branch_numbers
 
-    built = []
-    for b, pattern in enumerate(patterns, start=1):
-        directions, normal_to, centres = conditions(b)
-        for _ in range(_LEG_ATTEMPTS):
-            branch = build_branch(pattern, rng, branch_number=b, directions=directions,
-                                  normal_to=normal_to, centres=centres, name=f"leg {b}")
-            if branch is None:
-                return None
-            if expected is None or branch_numbers(branch) == tuple(expected[b - 1]):
-                break
-        else:
+    seeds = random.Random(seed)
+    for attempt in range(_DRAWS):
+        try:
+            mechanism = build_mechanism(structure, seed=seed if attempt == 0
+                                        else seeds.getrandbits(63), name=name)
+        except NotationError:
             return None
-        built.append(branch)
-    return built
-
-
-def unstated_across_legs(patterns, legs, parallel_tag, centre_tag, ranks=None) -> bool:
-    """Whether the legs are related in a way the assembly does not state.
-
-    Two direction classes of different legs (leg ``b``, class ``c``) must not
-    be parallel unless ``parallel_tag(b, c)`` gives both the same tag (not
-    None); two concurrent groups of different legs must not share their
-    centre unless ``centre_tag(b, g)`` gives both the same tag; with
-    ``ranks``, the directions of one class across the legs (symmetric legs)
-    must span ``ranks(class)`` dimensions (three general directions in one
-    plane would be a ``normal`` assembly).
-    """
-    from gapoc.exact import rank as exact_rank
-
-    slots, centres = [], []
-    for b, (pattern, branch) in enumerate(zip(patterns, legs)):
-        pairs = branch_pairs(branch)
-        for c in sorted(set(pattern.classes)):
-            slots.append((b, c, pairs[pattern.classes.index(c)].direction))
-        for g, group in enumerate(pattern.concurrent):
-            centres.append((b, g, pairs[group[0]].point))
-    for (b1, c1, d1), (b2, c2, d2) in combinations(slots, 2):
-        if b1 != b2 and is_zero(cross(d1, d2)):
-            tag = parallel_tag(b1, c1)
-            if tag is None or tag != parallel_tag(b2, c2):
-                return True
-    for (b1, g1, p1), (b2, g2, p2) in combinations(centres, 2):
-        if b1 != b2 and p1 == p2:
-            tag = centre_tag(b1, g1)
-            if tag is None or tag != centre_tag(b2, g2):
-                return True
-    if ranks is not None:
-        for c in sorted(set(patterns[0].classes)):
-            directions = [d for _, k, d in slots if k == c]
-            if exact_rank(directions) < ranks(c):
-                return True
-    return False
+        if expected is None or all(branch_numbers(b) == tuple(e)
+                                   for b, e in zip(mechanism.branches, expected)):
+            break
+    else:
+        return None
+    if _legs_coincide(mechanism.branches):
+        return None
+    return mechanism
 
 
 def _line_key(pair):
@@ -352,35 +271,11 @@ def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mecha
     ``assembly`` is a :class:`gapoc.synth.mixed.MixedAssembly` (None:
     general, no relation between the legs): every rotation class of every
     leg ∥ or ⊥ one common direction d, every concurrent group through one
-    common point o.  Legs related in a way the assembly does not state are
-    drawn again, as in :func:`build_parallel_mechanism`.  Returns None when
-    the conditions cannot be met.
+    common point o.  Built as :func:`build_parallel_mechanism` builds, on
+    :func:`gapoc.synth.mixed.mixed_structure_value`.  Returns None when the
+    conditions cannot be met.
     """
-    rng = random.Random(seed)
-    direction = getattr(assembly, "direction", "general")
-    centre = getattr(assembly, "centre", "general")
-    common_direction = random_direction(rng) if direction != "general" else None
-    common_point = tuple(rng.randint(-6, 6) for _ in range(3)) if centre == "common" else None
-    rotation = [set(rotation_classes(p)) for p in patterns]
+    from .mixed import MixedAssembly, mixed_structure_value
 
-    def conditions(b):
-        classes = rotation[b - 1]
-        fixed = {c: common_direction for c in classes} if direction == "parallel" else {}
-        normal_to = {c: common_direction for c in classes} if direction == "normal" else {}
-        centres = {g: common_point for g in range(len(patterns[b - 1].concurrent))} \
-            if centre == "common" else {}
-        return LegPlacement(fixed, normal_to, centres)
-
-    built = None
-    for _ in range(_ASSEMBLY_ATTEMPTS):
-        built = _draw_legs(patterns, rng, expected, conditions)
-        if built is None:
-            return None
-        if not unstated_across_legs(
-                patterns, built,
-                lambda b, c: "d" if direction == "parallel" and c in rotation[b] else None,
-                lambda b, g: "o" if centre == "common" else None):
-            break
-    if _legs_coincide(built):
-        return None
-    return Mechanism(name, tuple(built))
+    structure = mixed_structure_value(patterns, assembly or MixedAssembly("general"))
+    return _build(structure, seed, name, expected)

@@ -1,8 +1,8 @@
 """Generic instances of branch patterns, and the persistence of their relations.
 
 :func:`build_branch` gives a branch with small exact integer geometry that
-honours every relation of its pattern (and any assembly condition passed
-in) and, checked exactly, no other relation of the vocabulary.
+honours every relation of its pattern and, checked exactly, no other
+relation of the vocabulary (the notation's builder and check).
 :func:`relations_after_motion` moves the branch by exact finite motion of its
 own joints and says which relations survive.
 
@@ -21,209 +21,42 @@ True
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 from fractions import Fraction
-from itertools import combinations
 
-from gapoc.axis_pattern import elements
-from gapoc.exact import cross, dot, is_zero, primitive, sub
-from gapoc.mechanism import Branch, Joint, branch_pairs
+from gapoc.exact import cross, dot, is_zero, sub
+from gapoc.mechanism import Branch, branch_pairs
 from gapoc.motion import move_serial_exactly
 
 __all__ = ["build_branch", "relations_hold", "relations_after_motion",
-           "relations_after_float_motion", "random_direction"]
-
-_ATTEMPTS = 40
-
-
-def random_direction(rng: random.Random, normal_to=()) -> tuple | None:
-    """A random small integer direction perpendicular to every vector in ``normal_to``."""
-    normal_to = [primitive(v) for v in normal_to]
-    independent = []
-    for v in normal_to:
-        if not independent or not is_zero(cross(independent[0], v)) and len(independent) < 2:
-            if len(independent) == 1 and is_zero(cross(independent[0], v)):
-                continue
-            independent.append(v)
-        elif len(independent) == 2 and dot(cross(*independent), v) != 0:
-            return None
-    if len(independent) == 2:
-        return primitive(cross(*independent))
-    while True:
-        v = tuple(rng.randint(-5, 5) for _ in range(3))
-        if independent:
-            v = cross(independent[0], v)  # ⊥ the constraint, with small entries
-        if not is_zero(v):
-            return primitive(v)
-
-
-def _random_point(rng):
-    return tuple(rng.randint(-6, 6) for _ in range(3))
-
-
-def _assign_directions(pattern, rng, directions, normal_to):
-    classes = sorted(set(pattern.classes), key=lambda c: (c not in directions, c))
-    assigned = {}
-    for c in classes:
-        if c in directions:
-            assigned[c] = primitive(directions[c])
-            continue
-        constraints = [assigned[b if a == c else a] for a, b in pattern.perpendicular
-                       if c in (a, b) and (b if a == c else a) in assigned]
-        if c in normal_to:
-            constraints.append(normal_to[c])
-        d = random_direction(rng, constraints)
-        if d is None:
-            return None
-        assigned[c] = d
-    return assigned
-
+           "relations_after_float_motion"]
 
 def build_branch(pattern, rng: random.Random, *, branch_number: int | None = None,
-                 directions=None, normal_to=None, centres=None,
                  name: str = "chain") -> Branch | None:
     """A generic instance of ``pattern`` as a :class:`~gapoc.mechanism.Branch`.
 
-    ``directions`` fixes the direction of some classes, ``normal_to`` makes
-    some classes perpendicular to given vectors, ``centres`` fixes the point
-    of some concurrent groups (by index): the assembly conditions.  Returns
-    None when the conditions cannot be met together.
+    The notation's one builder (:func:`gapoc.generic_builder.build_mechanism`)
+    on the pattern's branch (:meth:`~gapoc.axis_pattern.AxisPattern.as_branch`),
+    seeded from ``rng``: every relation of the pattern holds and, checked
+    exactly by :func:`gapoc.genericity.unstated_relations`, no other relation
+    of the vocabulary, unless every draw shows it (the pattern forces it).
+    Joints are named ``R1, P2, …`` (``R21, P22, …`` with ``branch_number`` 2).
+    Returns None when no generic instance can be drawn.
     """
-    directions, normal_to, centres = directions or {}, normal_to or {}, centres or {}
-    for _ in range(_ATTEMPTS):
-        assigned = _assign_directions(pattern, rng, directions, normal_to)
-        if assigned is None:
-            return None
-        points = [_random_point(rng) for _ in pattern.kinds]
-        for index, group in enumerate(pattern.concurrent):
-            centre = centres.get(index) or _random_point(rng)
-            for axis in group:
-                points[axis] = tuple(centre)
-        for a, b in pattern.coaxial:
-            points[b] = points[a]
-        branch = _make_branch(pattern, assigned, points, rng, branch_number, name)
-        strict = not (directions or normal_to)
-        if relations_hold(pattern, branch, exact_only=True) and _pa_generic(pattern, branch,
-                                                                            assigned) and \
-                _positions_generic(pattern, branch) and \
-                (not strict or _no_accidental_directions(pattern, assigned)):
-            return branch
-    return None
+    from gapoc.errors import NotationError
+    from gapoc.generic_builder import build_mechanism
+    from gapoc.structure import Structure
 
-
-def _positions_generic(pattern, branch) -> bool:
-    """No accidental relation among positions that would lower a rank.
-
-    Two parallel R/H axes must not lie on one line, and the translation a
-    pair of them generates (``s × (q − p)``) must be parallel to no other
-    such translation, no P direction and no Pa translation; a Pa crank must
-    be parallel to no axis.  (Found by comparing the engine with Yang's
-    union rules on every enumerated branch: ``R∥Pa∥H∥R`` drawn with R1 and R4
-    on one line, or with the Pa translation ∥ the R1–R4 offset, loses a
-    translation.)
-    """
-    pairs = branch_pairs(branch)
-    located = [(i, p) for i, p in enumerate(pairs)
-               if pattern.kinds[i] in ("R", "H") and p.point is not None]
-    offsets = []
-    for (i, p), (j, q) in combinations(located, 2):
-        if pattern.classes[i] != pattern.classes[j]:
-            continue
-        offset = cross(p.direction, sub(q.point, p.point))
-        if is_zero(offset):
-            return False
-        offsets.append(offset)
-    moving = [p.direction for i, p in enumerate(pairs) if pattern.kinds[i] == "P"]
-    moving += [cross(j.axis, j.crank) for j in branch.joints if j.type == "Pa"]
-    for k, offset in enumerate(offsets):
-        if any(is_zero(cross(offset, other)) for other in offsets[:k] + moving):
-            return False
-    cranks = [j.crank for j in branch.joints if j.type == "Pa"]
-    return not any(is_zero(cross(c, p.direction)) for c in cranks for p in pairs)
-
-
-def _no_accidental_directions(pattern, assigned):
-    """No unstated right angle between any two classes, no three coplanar classes.
-
-    (Adjacent axes and parallels are checked by :func:`relations_hold`; this
-    covers axes at a distance.  Assembly conditions can force such
-    relations, so it is applied to free instances only.)
-    """
-    classes = sorted(assigned)
-    for i, a in enumerate(classes):
-        for b in classes[i + 1:]:
-            if dot(assigned[a], assigned[b]) == 0 and (a, b) not in pattern.perpendicular:
-                return False
-    for i, a in enumerate(classes):
-        for j in range(i + 1, len(classes)):
-            for b2 in classes[j + 1:]:
-                if dot(cross(assigned[a], assigned[classes[j]]), assigned[b2]) == 0:
-                    return False
-    return True
-
-
-def _pa_generic(pattern, branch, assigned):
-    """A Pa's translation (pivot × crank) is parallel to no axis and no other translation.
-
-    (Coplanarity is not refused: Pa translations with parallel pivots are
-    coplanar by construction.)
-    """
-    translations = [cross(j.axis, j.crank) for j in branch.joints if j.type == "Pa"]
-    axes = list(assigned.values())
-    if any(is_zero(cross(t, v)) for i, t in enumerate(translations)
-           for v in axes + translations[:i]):
-        return False
-    # coplanar with two other translations, unless all three are ⊥ the same pivot by
-    # construction (Pa pivots of one class, or a P stated ⊥ that class)
-    pivot_classes = [c for k, c in zip(pattern.kinds, pattern.classes) if k == "Pa"]
-    others = [(assigned[c], ("P", c)) for k, c in zip(pattern.kinds, pattern.classes) if k == "P"]
-    others += [(t, ("Pa", c)) for t, c in zip(translations, pivot_classes)]
-    for t, c in zip(translations, pivot_classes):
-        def forced(tag):
-            kind, cls = tag
-            return cls == c if kind == "Pa" else tuple(sorted((cls, c))) in pattern.perpendicular
-        rest = [o for o in others if o[0] is not t]
-        for i in range(len(rest)):
-            for j in range(i + 1, len(rest)):
-                if forced(rest[i][1]) and forced(rest[j][1]):
-                    continue
-                if dot(cross(rest[i][0], rest[j][0]), t) == 0:
-                    return False
-    return True
-
-
-def _joint_name(letter, branch_number, index):
-    return f"{letter}{branch_number}{index}" if branch_number is not None else f"{letter}{index}"
-
-
-def _make_branch(pattern, assigned, points, rng, branch_number, name):
-    joints, pitches = [], set()
-    for letter, axes in elements(pattern):
-        label = _joint_name(letter, branch_number, len(joints) + 1)
-        first = axes[0]
-        direction = assigned[pattern.classes[first]]
-        if letter == "C":
-            joints.append(Joint("C", label, axis=direction, point=points[first]))
-        elif letter == "U":
-            joints.append(Joint("U", label, point=points[first],
-                                axes=(direction, assigned[pattern.classes[axes[1]]])))
-        elif letter == "S":
-            joints.append(Joint("S", label, point=points[first]))
-        elif letter == "P":
-            joints.append(Joint("P", label, axis=direction))
-        elif letter == "Pa":
-            crank = random_direction(rng, [direction])
-            length = rng.randint(1, 3)  # one factor: the crank stays ⊥ the pivots
-            crank = tuple(length * x for x in crank)
-            joints.append(Joint("Pa", label, axis=direction, crank=crank))
-        elif letter == "H":
-            pitch = Fraction(rng.randint(1, 9), rng.randint(1, 4))
-            while pitch in pitches:  # equal pitches on parallel H lose a translation
-                pitch = Fraction(rng.randint(1, 9), rng.randint(1, 4))
-            pitches.add(pitch)
-            joints.append(Joint("H", label, axis=direction, point=points[first], pitch=pitch))
-        else:
-            joints.append(Joint("R", label, axis=direction, point=points[first]))
-    return Branch(name, tuple(joints))
+    seed = rng.getrandbits(63)
+    try:
+        built = build_mechanism(Structure((pattern.as_branch(),)), seed=seed).branches[0]
+    except NotationError:
+        return None
+    joints = built.joints
+    if branch_number is not None:
+        joints = tuple(replace(j, name=f"{j.type}{branch_number}{k}")
+                       for k, j in enumerate(joints, start=1))
+    return Branch(name, joints)
 
 
 def _lines_meet(a, b):

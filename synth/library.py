@@ -32,7 +32,7 @@ from .patterns import enumerate_patterns, pattern_key
 __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory"]
 
 #: bump when a change alters any record
-LIBRARY_VERSION = 12
+LIBRARY_VERSION = 13
 
 _CHUNK = 400
 
