@@ -220,33 +220,83 @@ def _second_opinion(build, a, b, allow_idle):
 
 
 def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
-    """Accepted minimal assemblies of one branch key: ``(key, [AssemblyChoice...], evaluated)``."""
+    """Accepted minimal assemblies of one branch key: ``(key, [AssemblyChoice...], evaluated)``.
+
+    Minimal by geometry (:func:`_minimal_assemblies`): an option is kept only
+    when no accepted option's instance is weaker than (or the same as) its own.
+    """
     key, a, b, n, allow_idle, expected = task
     pattern = parse_key(key)
     options = sorted(assembly_options(pattern, prismatic=a < 3),
                      key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
+
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
                                                      _seed(key, option, salt), expected=expected)
 
-    accepted, evaluated, failed_first = [], 0, []
+    accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle)
+    return key, accepted, evaluated
+
+
+def _memo(build):
+    """``build`` with its instances kept (the first one is asked for twice)."""
+    cache = {}
+
+    def memoised(salt):
+        if salt not in cache:
+            cache[salt] = build(salt)
+        return cache[salt]
+
+    return memoised
+
+
+def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
+    """The options (weakest first) whose instances give the target, minimal by geometry.
+
+    An option label-stronger than an accepted one (``weaker(done, option)``)
+    is not built: every instance of it is an instance of the weaker one.
+    Every other option is compared on the relations that hold in its first
+    instance (:mod:`gapoc.synth.minimality`): it is skipped when an accepted
+    option's geometry is weaker or the same (one geometry, one row), and on
+    acceptance it removes the accepted options whose geometry is stronger.
+    Returns ``(accepted, number of options with an instance built)``.
+    """
+    from .minimality import geometry, is_weaker_geometry, same_geometry
+
+    accepted, evaluated, failed_first = [], 0, []     # accepted: [(option, geometry)]
+
+    def dominated(shape):
+        return any(is_weaker_geometry(g, shape) or same_geometry(g, shape) for _, g in accepted)
+
+    def accept(option, shape):
+        kept = [(o, g) for o, g in accepted if not is_weaker_geometry(shape, g)]
+        return kept + [(option, shape)]
+
     for option in options:
-        if any(is_weaker(done, option) for done in accepted):
+        if any(weaker(done, option) for done, _ in accepted):
             continue
-        ok, built = _accepted_generically(build(option), a, b, allow_idle)
+        builder = _memo(build(option))
+        first = builder(0)
+        if first is None:
+            continue
+        shape = geometry(first)
+        if dominated(shape):
+            continue
+        ok, built = _accepted_generically(builder, a, b, allow_idle)
         evaluated += built > 0
         if ok:
-            accepted.append(option)
+            accepted = accept(option, shape)
         elif built == 1:
-            failed_first.append(option)
+            failed_first.append((option, builder, shape))
     # a special first instance can also reject: each weaker option of an accepted one
     # that failed only there gets two more instances, and replaces it if both pass
-    for option in failed_first:
-        if any(is_weaker(option, done) for done in accepted) and _second_opinion(
-                build(option), a, b, allow_idle):
-            accepted = [done for done in accepted if not is_weaker(option, done)] + [option]
-    accepted.sort(key=options.index)
-    return key, accepted, evaluated
+    for option, builder, shape in failed_first:
+        if any(weaker(option, done) or is_weaker_geometry(shape, g) for done, g in accepted) \
+                and not dominated(shape) and _second_opinion(builder, a, b, allow_idle):
+            accepted = [(o, g) for o, g in accepted if not weaker(option, o)]
+            accepted = accept(option, shape)
+    order = {o: i for i, o in enumerate(options)}
+    return sorted((o for o, _ in accepted), key=order.get), evaluated
 
 
 def _mixed_seed(keys, assembly=None, salt=0):
@@ -257,18 +307,17 @@ def _mixed_seed(keys, assembly=None, salt=0):
 
 
 def evaluate_mixed(task: MixedTask) -> tuple[tuple, list]:
-    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``."""
+    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``,
+    minimal by geometry as in :func:`evaluate_assemblies`."""
     keys, a, b, allow_idle, expected = task
     patterns = [parse_key(k) for k in keys]
-    accepted = []
-    for option in mixed_assembly_options(patterns):
-        if any(is_weaker_mixed(done, option) for done in accepted):
-            continue
-        ok, _ = _accepted_generically(
-            lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
-                                               expected, assembly=option), a, b, allow_idle)
-        if ok:
-            accepted.append(option)
+
+    def build(option):
+        return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
+                                                  expected, assembly=option)
+
+    accepted, _ = _minimal_assemblies(mixed_assembly_options(patterns), build, is_weaker_mixed,
+                                      a, b, allow_idle)
     return keys, accepted
 
 

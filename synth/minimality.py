@@ -1,0 +1,48 @@
+"""Minimality by geometry: is one assembly's instance weaker than another's?
+
+Assembly conditions are compared on the relations that hold in their
+instances, not on their labels: :func:`geometry` is the set the one
+genericity check measures (:func:`gapoc.genericity.relations_holding`, the
+implied relations included, as they hold in the instance), and
+:func:`is_weaker_geometry` says whether every relation of one instance holds
+in the other too, counting the relations a stronger one implies (two parallel
+directions are coplanar with any third; two coaxial lines meet).  Two label
+sets with one geometry (``Pa⊥P∥U`` with ``[1∥d, 2⊥d2]`` and ``[1⊥d, 2∥d2]``)
+are one row; a row is kept only when no accepted row is weaker.
+
+Examples
+--------
+>>> from gapoc.notation import build_mechanism
+>>> free = geometry(build_mechanism("3-{-R-P-}", seed=1))
+>>> normal = geometry(build_mechanism("3-{-R-P-}[1⊥d]", seed=1))
+>>> parallel = geometry(build_mechanism("3-{-R-P-}[1∥d]", seed=1))
+>>> is_weaker_geometry(free, normal), is_weaker_geometry(normal, parallel)
+(True, True)
+>>> is_weaker_geometry(parallel, normal), is_weaker_geometry(normal, normal)
+(False, False)
+"""
+
+from __future__ import annotations
+
+from gapoc.genericity import implies, relations_holding
+
+__all__ = ["geometry", "is_weaker_geometry", "same_geometry", "implies"]
+
+
+def geometry(mechanism) -> frozenset:
+    """The relations that hold in an instance (every kind of the vocabulary)."""
+    return relations_holding(mechanism)
+
+
+def _within(a: frozenset, b: frozenset) -> bool:
+    return all(implies(b, r) for r in a)
+
+
+def is_weaker_geometry(a: frozenset, b: frozenset) -> bool:
+    """Whether the instance with relations ``a`` is strictly more general than ``b``'s."""
+    return _within(a, b) and not _within(b, a)
+
+
+def same_geometry(a: frozenset, b: frozenset) -> bool:
+    """Whether the two instances have the same relations (up to what each implies)."""
+    return _within(a, b) and _within(b, a)
