@@ -151,14 +151,22 @@ def test_build_branch_honours_a_sample_of_size_4():
 
 
 def test_build_branch_keeps_assembly_conditions():
+    """Assembly conditions are the notation's (the one builder): [1∥d] and [1⊥d] of a Delta."""
+    from gapoc.synth.assembly import AssemblyChoice
+
     pattern = parse_key("R.R.Pa.R|0.0.1.0|0-1||")      # Delta leg
-    d = (1, 2, 2)
-    branch = build_branch(pattern, random.Random(3), directions={0: d}, branch_number=2)
+    branch = build_branch(pattern, random.Random(3), branch_number=2)
     assert branch is not None and not geometry_problems(pattern, branch)
-    assert all(is_zero(cross(p.direction, d)) for p in branch_pairs(branch) if p.kind == "R")
     assert [j.name for j in branch.joints] == ["R21", "R22", "Pa23", "R24"]
-    normal = build_branch(pattern, random.Random(3), normal_to={0: d})
-    assert all(dot(p.direction, d) == 0 for p in branch_pairs(normal) if p.kind == "R")
+    for condition in ("parallel", "normal"):
+        option = AssemblyChoice(((0, condition), (1, "general")), ())
+        legs = build_parallel_mechanism(pattern, 3, option, 3).branches
+        axes = [p.direction for leg in legs for p in branch_pairs(leg) if p.kind == "R"]
+        if condition == "parallel":
+            assert all(is_zero(cross(a, axes[0])) for a in axes)
+        else:      # one common normal: the R axes of the three legs span a plane
+            normal = cross(axes[0], axes[-1])
+            assert all(dot(a, normal) == 0 for a in axes)
 
 
 @pytest.mark.parametrize("key", ["Pa.R.Pa.Pa|0.1.0.2|0-1||",       # Pa⊥R⊥Pa-Pa; 3∥1

@@ -207,8 +207,11 @@ def test_acceptance_needs_a_second_instance(monkeypatch):
 
 
 def test_a_special_instance_is_outvoted():
-    """2-{-P∥U-P-}[1∥d] once passed as 2T0R: its first instance has the legs' last P
-    directions in one plane with d, which the assembly does not state."""
+    """2-{-P∥U-P-}[1∥d] once passed as 2T0R: its first instance had the legs' last P
+    directions in one plane with d, which the assembly does not state.  The one
+    genericity check now refuses such an instance."""
+    from gapoc.genericity import unstated_relations
+    from gapoc.structure import plan_structure
     from gapoc.synth import search
     from gapoc.synth.assembly import AssemblyChoice
 
@@ -216,8 +219,10 @@ def test_a_special_instance_is_outvoted():
     option = AssemblyChoice(((0, "parallel"), (1, "general"), (2, "general")), ((0, "general"),))
     pattern = parse_key(key)
     first = build_parallel_mechanism(pattern, 2, option, search._seed(key, option))
-    assert search._accepts_mechanism(first, 2, 0, False)           # the special instance
-    ok, built = search._accepted_generically(
+    plan = plan_structure(structure_value(pattern, 2, option))
+    assert unstated_relations(plan, first) == {}
+    assert not search._accepts_mechanism(first, 2, 0, False)
+    ok, _ = search._accepted_generically(
         lambda salt: build_parallel_mechanism(pattern, 2, option, search._seed(key, option, salt)),
         2, 0, False)
-    assert (ok, built) == (False, 3)
+    assert not ok

@@ -1,0 +1,192 @@
+"""The one generic-instance builder and its one genericity check.
+
+* :func:`gapoc.genericity.unstated_relations` refuses an instance with a right
+  angle nobody stated between axes at a distance, with assembly conditions or
+  without, and accepts relations the stated ones force;
+* the notation (:func:`gapoc.notation.build_mechanism`) and the synthesiser
+  (:func:`gapoc.synth.instances.build_branch`,
+  :func:`gapoc.synth.assembly.build_parallel_mechanism`, ``build_mixed_mechanism``)
+  build through the same function, and no module builds joints of a generic
+  instance on its own;
+* minimality by geometry: two label sets with one geometry are one row.
+"""
+
+from __future__ import annotations
+
+import ast
+import random
+from pathlib import Path
+
+import pytest
+
+from gapoc.genericity import relations_holding, unstated_relations
+from gapoc.mechanism import Branch, Joint, Mechanism
+from gapoc.notation import build_mechanism, parse_structure
+from gapoc.structure import plan_structure
+from gapoc.synth.assembly import (AssemblyChoice, build_mixed_mechanism,
+                                  build_parallel_mechanism, structure_value)
+from gapoc.synth.instances import build_branch
+from gapoc.synth.minimality import geometry, is_weaker_geometry, same_geometry
+from gapoc.synth.patterns import parse_key
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _leg(b, axes, points):
+    return Branch(f"leg {b + 1}", tuple(
+        Joint("R", f"R{b + 1}{i + 1}", axis=a, point=p)
+        for i, (a, p) in enumerate(zip(axes, points))))
+
+
+def _unstated(text, mechanism):
+    return unstated_relations(plan_structure(parse_structure(text)), mechanism)
+
+
+def test_a_right_angle_at_a_distance_is_refused_without_assembly():
+    # axis 1 ⊥ axis 3 (not adjacent), nothing else special
+    leg = _leg(0, [(0, 0, 1), (1, 2, 3), (1, 0, 0)], [(0, 0, 0), (2, -1, 5), (-3, 4, 1)])
+    found = _unstated("R-R-R", Mechanism("m", (leg,)))
+    assert set(found) == {("⊥", ("a", 0, 1), ("a", 0, 3))}
+    assert found[("⊥", ("a", 0, 1), ("a", 0, 3))] == "direction"
+    assert _unstated("R-R-R; 1⊥3", Mechanism("m", (leg,))) == {}
+
+
+def test_a_right_angle_at_a_distance_is_refused_with_assembly_conditions():
+    # 3-{-R-R-R-}[1∥d]: every axis 1 ∥ d = z; leg 2 has axis 3 ⊥ axis 1 (unstated)
+    seconds = [(1, 2, 3), (2, -1, 1), (3, 1, -2)]
+    thirds = [(1, 1, 1), (4, -3, 0), (2, 3, 5)]
+    legs = tuple(_leg(b, [(0, 0, 1), seconds[b], thirds[b]],
+                      [(b, 2 * b, 0), (3, b, 1), (-2, 1, b + 4)]) for b in range(3))
+    found = _unstated("3-{-R-R-R-}[1∥d]", Mechanism("m", legs))
+    assert ("⊥", ("a", 1, 1), ("a", 1, 3)) in found
+    # the across-legs relations the condition states are not reported
+    assert not any(r[0] == "∥" for r in found)
+
+
+def test_the_synthesiser_draws_no_unstated_right_angle_with_assembly_conditions():
+    """Rows with such accidents before (bench/genericity.py counted 9 in 2T1R at 4 joints)."""
+    for key, option in [
+            ("P.R.R.R|0.1.1.2|0-1||",                     # 3-{-P⊥R∥R-R-}[2∥d]
+             AssemblyChoice(((0, "general"), (1, "parallel"), (2, "general")), ())),
+            ("R.P.R.R|0.1.0.2|0-1||",                     # 3-{-R⊥P-R-R-; 3∥1}[1⊥d]
+             AssemblyChoice(((0, "normal"), (1, "general"), (2, "general")), ()))]:
+        pattern = parse_key(key)
+        plan = plan_structure(structure_value(pattern, 3, option))
+        for seed in range(6):
+            mechanism = build_parallel_mechanism(pattern, 3, option, seed)
+            assert mechanism is not None
+            found = unstated_relations(plan, mechanism)
+            implied = " ".join(mechanism.notes)
+            # whatever holds beyond the statement is forced and said so in the notes
+            assert not found or implied, (key, seed, sorted(found)[:3])
+            assert not any(r[0] == "⊥" for r in found), (key, seed)
+
+
+def test_a_forced_relation_is_accepted_and_named():
+    # 1, 2, 3 a frame and 4 ⊥ 2, 3: 4 ∥ 1 in every instance
+    m = build_mechanism("R⊥R⊥R⊥R; 1⊥3, 2⊥4", seed=3)
+    found = _unstated("R⊥R⊥R⊥R; 1⊥3, 2⊥4", m)
+    assert set(found) == {("∥", ("a", 0, 1), ("a", 0, 4))}
+    assert "axis 1 (R1) ∥ axis 4 (R4)" in m.notes[0]
+
+
+def test_two_parallel_lines_through_one_stated_point_are_one_line():
+    """Pa⊥P∥U [1⊥d, 2∥d2, 3,4@o]: every P ∥ d2, so every pivot is d × d2 and every U's
+    first axis (∥ P) passes through o: forced, parallel and through one point."""
+    pattern = parse_key("Pa.P.R.R|0.1.1.2|0-1|2-3|")
+    option = AssemblyChoice(((0, "normal"), (1, "parallel"), (2, "general")), ((0, "common"),))
+    m = build_parallel_mechanism(pattern, 3, option, 5)
+    holds = relations_holding(m)
+    assert ("coaxial", ("a", 0, 3), ("a", 1, 3)) in holds
+    assert "Pa11) ∥ axis 1 of branch 2 (Pa21)" in m.notes[0]
+
+
+def _calls(monkeypatch):
+    import gapoc.generic_builder as builder
+
+    calls = []
+    original = builder.build_mechanism
+
+    def spy(*args, **kwargs):
+        calls.append(args[0])
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(builder, "build_mechanism", spy)
+    monkeypatch.setattr(builder, "_original_build_mechanism", original, raising=False)
+    return calls
+
+
+def test_the_notation_and_the_synthesiser_use_the_same_builder(monkeypatch):
+    calls = _calls(monkeypatch)
+    pattern = parse_key("R.R.Pa.R|0.0.1.0|0-1||")
+    assert build_branch(pattern, random.Random(1)) is not None
+    assert len(calls) == 1
+    option = AssemblyChoice(((0, "parallel"), (1, "general")), ())
+    assert build_parallel_mechanism(pattern, 3, option, 2) is not None
+    assert calls[-1] == structure_value(pattern, 3, option)
+    legs = [pattern, parse_key("R.R.R.P|0.0.0.1|||")]
+    assert build_mixed_mechanism(legs, 4) is not None
+    assert len(calls) >= 3
+    import gapoc.generic_builder
+    import gapoc.notation
+
+    # the notation's (and the API's, through it) is the same function object
+    assert gapoc.notation.build_mechanism is original_builder()
+
+
+def original_builder():
+    import gapoc.generic_builder as builder
+
+    return builder.__dict__.get("_original_build_mechanism", builder.build_mechanism)
+
+
+def test_no_second_builder_appears():
+    """Only the builder, the file reader and the motion/analysis code construct joints."""
+    allowed = {"gapoc_core/generic_builder.py", "gapoc_core/mechanism_file.py",
+               "gapoc_core/mechanism.py", "gapoc_core/motion.py", "gapoc_core/analysis.py",
+               "gapoc_core/derivation.py", "gapoc_core/local_dimension.py",
+               "gapoc_core/report.py", "gapoc_core/sketch.py", "catalogue/relations.py"}
+    builders = []
+    for folder in ("gapoc_core", "synth", "rules", "catalogue"):
+        for path in sorted((ROOT / folder).glob("*.py")):
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+            makes = any(isinstance(node, ast.Call) and getattr(node.func, "id", None) == "Joint"
+                        for node in ast.walk(tree))
+            name = f"{folder}/{path.name}"
+            if makes and name not in allowed:
+                builders.append(name)
+            if folder == "synth":
+                assert "random_direction" not in path.read_text(encoding="utf-8"), name
+    assert builders == []
+
+
+@pytest.mark.parametrize("seed", [5, 6])
+def test_two_label_sets_with_one_geometry_are_one(seed):
+    """Pa⊥P∥U with [1∥d, 2⊥d2] and [1⊥d, 2∥d2]: pivots parallel, P's parallel, either way."""
+    pattern = parse_key("Pa.P.R.R|0.1.1.2|0-1|2-3|")
+    first = AssemblyChoice(((0, "parallel"), (1, "normal"), (2, "general")), ((0, "common"),))
+    second = AssemblyChoice(((0, "normal"), (1, "parallel"), (2, "general")), ((0, "common"),))
+    a = geometry(build_parallel_mechanism(pattern, 3, first, seed))
+    b = geometry(build_parallel_mechanism(pattern, 3, second, seed))
+    assert same_geometry(a, b)
+    weaker = AssemblyChoice(((0, "parallel"), (1, "general"), (2, "general")), ((0, "common"),))
+    c = geometry(build_parallel_mechanism(pattern, 3, weaker, seed))
+    assert is_weaker_geometry(c, a) and not is_weaker_geometry(a, c)
+
+
+def test_the_search_keeps_one_row_per_geometry():
+    from gapoc.synth.assembly import assembly_text
+    from gapoc.synth.branches import branch_record
+    from gapoc.synth.search import AssemblyTask, evaluate_assemblies
+
+    key = "Pa.P.R.R|0.1.1.2|0-1|2-3|"
+    record = branch_record(key)
+    _, accepted, _ = evaluate_assemblies(AssemblyTask(key, 2, 1, 3, False, record.numbers))
+    pattern = parse_key(key)
+    texts = [assembly_text(pattern, o) for o in accepted]
+    assert not ({"[1∥d, 2⊥d2, 3,4@o]", "[1⊥d, 2∥d2, 3,4@o]"} <= set(texts)), texts
+    shapes = [geometry(build_parallel_mechanism(pattern, 3, o, 11)) for o in accepted]
+    for i, x in enumerate(shapes):
+        for j, y in enumerate(shapes):
+            assert i == j or not (is_weaker_geometry(x, y) or same_geometry(x, y)), \
+                (texts[i], texts[j])
