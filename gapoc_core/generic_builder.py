@@ -51,13 +51,38 @@ _POSITION_BOUND = 9
 
 
 def _random_vector(basis, rng, bound):
-    """A non-zero random integer combination of ``basis``, as primitive integers."""
-    basis = [b if all(isinstance(x, int) for x in b) else primitive(b) for b in basis]
+    """A non-zero random integer combination of ``basis`` (integer vectors), primitive."""
     while True:
         coefficients = [rng.randint(-bound, bound) for _ in basis]
         v = tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3))
         if any(v):
             return primitive(v)
+
+
+def _normal_basis(rows):
+    """An integer basis of the directions ⊥ every row (integer vectors): exact, no division.
+
+    >>> _normal_basis([(0, 0, 2)])
+    ((0, 1, 0), (1, 0, 0))
+    >>> _normal_basis([(1, 0, 0), (0, 1, 0), (0, 0, 1)])
+    ()
+    """
+    independent = []
+    for r in rows:
+        if not any(r):
+            continue
+        if not independent or (len(independent) == 1 and any(_cross(independent[0], r))):
+            independent.append(r)
+        elif len(independent) == 2 and _det(independent[0], independent[1], r):
+            return ()
+    if not independent:
+        return _IDENTITY
+    if len(independent) == 2:
+        return (primitive(_cross(*independent)),)
+    normals = [_cross(independent[0], e) for e in _IDENTITY]
+    normals = [primitive(n) for n in normals if any(n)]
+    second = next(n for n in normals[1:] if any(_cross(normals[0], n)))
+    return (normals[0], second)
 
 
 _IDENTITY = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
@@ -162,7 +187,7 @@ def _draw_directions(plan, order, rng):
     drawn = {}
     for root in order:
         rows = [drawn[n] for n in neighbours[root] if n in drawn]
-        basis = null_space(rows, 3) if rows else _IDENTITY
+        basis = _normal_basis(rows)
         if not basis:
             return None, None, ("the perpendicular relations cannot all hold in space "
                                 f"(nothing is left for {plan.name(root)})")
@@ -174,7 +199,7 @@ def _draw_directions(plan, order, rng):
         drawn[root] = candidate
     crank_vectors = {}
     for key, pivot in cranks:
-        basis = null_space([drawn[pivot]], 3)
+        basis = _normal_basis([drawn[pivot]])
         candidate = None
         for _ in range(_LOCAL_TRIES):
             candidate = _random_vector(basis, rng, _DIRECTION_BOUND)

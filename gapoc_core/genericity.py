@@ -38,6 +38,7 @@ Examples
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from itertools import combinations
 
 from .structure import axis_table, joint_name
@@ -69,6 +70,8 @@ def _integral(v):
     if all(isinstance(x, int) for x in v):
         return tuple(v)
     m = math.lcm(*(x.denominator for x in v))
+    if m == 1:
+        return tuple(x.numerator for x in v)
     return tuple(int(x * m) for x in v)
 
 
@@ -84,6 +87,8 @@ def _entities(mechanism):
                        if not isinstance(x, int))) if points else 1
 
     def point(p):
+        if scale == 1:
+            return tuple(x if isinstance(x, int) else x.numerator for x in p)
         return tuple(int(x * scale) for x in p)
 
     directions, lines, centres, u_centres = {}, {}, {}, {}
@@ -159,6 +164,13 @@ def relations_holding(mechanism) -> frozenset:
     >>> sorted(relations_holding(m))
     [('⊥', ('a', 0, 1), ('a', 0, 2))]
     """
+    return _relations_of(mechanism.branches)
+
+
+@lru_cache(maxsize=256)
+def _relations_of(branches) -> frozenset:
+    """:func:`relations_holding` of the branches (kept: the builder and the search ask twice)."""
+    mechanism = _Branches(branches)
     directions, lines, centres, offsets, u_centres = _entities(mechanism)
     out = set()
     classes = _parallel_classes(directions)
@@ -200,6 +212,13 @@ def relations_holding(mechanism) -> frozenset:
             if k != o and k[1] == o[1] and _zero(_cross(t, v)) and (k[0] != "offset" or o < k):
                 out.add(("offset∥", o, k))
     return frozenset(out)
+
+
+class _Branches:
+    """The part of a mechanism the measures read."""
+
+    def __init__(self, branches):
+        self.branches = branches
 
 
 def _is_pa_axis(key, mechanism):

@@ -253,7 +253,8 @@ def _line_key(pair):
     direction = primitive(pair.direction)
     if pair.point is None:
         return (pair.kind, direction)
-    return (pair.kind, direction, primitive(cross(pair.point, direction) + direction))
+    point = tuple(x.numerator if getattr(x, "denominator", 1) == 1 else x for x in pair.point)
+    return (pair.kind, direction, primitive(cross(point, direction) + direction))
 
 
 def _legs_coincide(branches) -> bool:
