@@ -2,10 +2,13 @@
 
 :func:`build_mechanism` draws the directions and points of a
 :class:`~gapoc.structure.Structure` and keeps a draw only when no relation
-holds that was not stated (:func:`_accidental`, the one genericity check of
-the notation); relations the stated ones force are accepted and named in the
-mechanism's ``notes``.  The module docstring of :mod:`gapoc.notation` says
-what "generic" covers.
+holds that was not stated (:func:`gapoc.genericity.unstated_relations`, the
+one genericity check, measured on the built mechanism); relations the stated
+ones force (every one of :data:`_EVIDENCE` independent draws shows them, up to
+what each draw's own relations imply) are accepted and named in the
+mechanism's ``notes``.  It is the one generic-instance builder: the
+synthesiser builds its branches and mechanisms with it too.  The module
+docstring of :mod:`gapoc.notation` says what "generic" covers.
 
 Examples
 --------
@@ -95,10 +98,6 @@ def _cross(a, b):
 
 def _dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
 def _det(a, b, c):
