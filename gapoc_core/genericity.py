@@ -124,19 +124,20 @@ def _entities(mechanism):
     return directions, lines, centres, offsets, u_centres
 
 
-def _meeting_point(first, second):
-    """The point where two meeting, non-parallel lines ``(direction, point)`` cross (exact)."""
-    from fractions import Fraction
+def _through_one_point(first, second, third):
+    """Whether three lines ``(direction, point)`` that meet pairwise pass through one point.
 
-    (s1, p1), (s2, p2) = first, second
+    Pairwise meeting lines are concurrent or lie in one plane; with directions
+    not in one plane they are concurrent.  Otherwise the point where the first
+    two cross, ``p1 + (num/den) s1``, is tested on the third in integers.
+    """
+    (s1, p1), (s2, p2), (s3, p3) = first, second, third
+    if _dot(s1, _cross(s2, s3)):
+        return True
     n = _cross(s1, s2)
-    t = Fraction(_dot(_cross(_sub(p2, p1), s2), n), _dot(n, n))
-    return tuple(p + t * s for p, s in zip(p1, s1))
-
-
-def _on_line(point, line):
-    direction, base = line
-    return _zero(_cross(_sub(point, base), direction))
+    num, den = _dot(_cross(_sub(p2, p1), s2), n), _dot(n, n)
+    scaled = tuple(den * a + num * s - den * c for a, s, c in zip(p1, s1, p3))
+    return _zero(_cross(scaled, s3))
 
 
 def _parallel_classes(directions):
@@ -192,7 +193,7 @@ def _relations_of(branches) -> frozenset:
     meets = {frozenset(r[1:]) for r in out if r[0] == "meet"}
     for k1, k2, k3 in combinations(sorted(lines), 3):
         if {frozenset((k1, k2)), frozenset((k1, k3)), frozenset((k2, k3))} <= meets and \
-                _on_line(_meeting_point(lines[k1], lines[k2]), lines[k3]):
+                _through_one_point(lines[k1], lines[k2], lines[k3]):
             out.add(("concurrent", k1, k2, k3))
     for (s1, c1), (s2, c2) in combinations(sorted(centres.items()), 2):
         if c1 == c2:
