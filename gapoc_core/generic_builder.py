@@ -569,5 +569,5 @@ def _implied(evidence):
         return ()
     candidates = set().union(*evidence)
     return tuple(r for r in sorted(candidates, key=repr)
-                 if (r[0] in DIRECTION_KINDS or r[0] == "∥named")
+                 if (r[0] in DIRECTION_KINDS or r[0] in ("∥named", "offset coplanar"))
                  and all(implies(found, r) for found in evidence))

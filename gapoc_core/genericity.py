@@ -6,7 +6,7 @@ parallel, perpendicular and coplanar directions (the axes, the cranks of Pa
 joints and the translations they give), lines that meet or are coaxial, S
 centres that coincide or lie on a line, and, where they lower a rank, the
 translations of two parallel R/H axes of one branch parallel to another
-translation.  :func:`unstated_relations` compares that set with a
+translation or in the plane of two others.  :func:`unstated_relations` compares that set with a
 structure's relations (:func:`gapoc.structure.plan_structure`) and returns
 the ones that hold but were not stated and do not follow from the stated
 ones by the rules it knows (one group, one ⊥ pair, three directions ⊥ one
@@ -212,6 +212,14 @@ def _relations_of(branches) -> frozenset:
         for k, v in sorted(list(offsets.items()) + list(moving.items())):
             if k != o and k[1] == o[1] and _zero(_cross(t, v)) and (k[0] != "offset" or o < k):
                 out.add(("offset∥", o, k))
+    # an offset in the plane of two other translations of its branch lowers the rank too
+    for b in {o[1] for o in offsets}:
+        vectors = sorted((k, v) for k, v in list(offsets.items()) + list(moving.items())
+                         if k[1] == b)
+        for (k1, v1), (k2, v2), (k3, v3) in combinations(vectors, 3):
+            if "offset" in (k1[0], k2[0], k3[0]) and _dot(v1, _cross(v2, v3)) == 0 and \
+                    not any(_zero(_cross(x, y)) for x, y in ((v1, v2), (v1, v3), (v2, v3))):
+                out.add(("offset coplanar", k1, k2, k3))
     return frozenset(out)
 
 
@@ -269,6 +277,10 @@ def _stated(plan):
         if kind == "coplanar":
             g = [group[k] for k in keys]
             return bool(neighbours[g[0]] & neighbours[g[1]] & neighbours[g[2]])
+        if kind == "offset coplanar":     # all three ⊥ one direction by statement
+            normals = [{group[("a", k[1], k[2])]} if k[0] == "offset" else
+                       neighbours[group[k]] for k in keys]
+            return bool(normals[0] & normals[1] & normals[2])
         if kind == "coaxial":     # one line, or parallel (as measured) through one point
             r1, r2 = line[keys[0]], line[keys[1]]
             return r1 == r2 or any(r1 in p and r2 in p for p in points)
@@ -345,6 +357,7 @@ _WORDS = {"∥": "{} ∥ {}", "⊥": "{} ⊥ {}", "coplanar": "the directions of
           "coaxial": "{} and {} are coaxial", "meet": "{} and {} intersect",
           "same": "{} and {} are the same point", "through": "{1} passes through {0}",
           "collinear": "{}, {} and {} are collinear", "offset∥": "{} is parallel to {}",
+          "offset coplanar": "{}, {} and {} are coplanar",
           "concurrent": "{}, {} and {} pass through one point"}
 
 

@@ -251,14 +251,16 @@ def test_forced_direction_relations_are_accepted_and_named():
                        "axis 1 (R1) ∥ axis 4 (R4)",)
     stated = pairs("⊥", ["R1", "R2", "R3"]) | {("⊥", "R2", "R4"), ("⊥", "R3", "R4")}
     assert found_relations(m) == stated | {("∥", "R1", "R4")}
-    # axis 1 of every leg ⊥ d and ⊥ d2: either d ∥ d2, or every axis 1 is d × d2;
-    # the builder keeps the more general instance (one implied relation, not three)
+    # axis 1 of every leg ⊥ d and ⊥ d2: either d ∥ d2, or every axis 1 is d × d2; with
+    # d ∥ d2 axes 2 and 3 of a leg are parallel lines whose offset lies in the plane of the
+    # other translations (more relations between groups), so the builder keeps d × d2
     legs = build_mechanism("3-{-R⊥R-R∥R⊥P-; 5∥1}[2∥d, 3∥d2]", seed=0)
     assert legs.notes == ("relations implied by the structure, true in every instance: "
-                          "axis 2 of branch 1 (R12) ∥ axis 3 of branch 1 (R13)",)
+                          "axis 1 of branch 1 (R11) ∥ axis 1 of branch 2 (R21); "
+                          "axis 1 of branch 1 (R11) ∥ axis 1 of branch 3 (R31); "
+                          "axis 1 of branch 2 (R21) ∥ axis 1 of branch 3 (R31)",)
     firsts = [b.joints[0].axis for b in legs.branches]
-    assert all(any(cross(u, v)) for u, v in combinations(firsts, 2))
-    assert _det(*firsts) == 0                              # all ⊥ d ∥ d2
+    assert all(not any(cross(u, v)) for u, v in combinations(firsts, 2))     # all ∥ d × d2
     assert build_mechanism(TSAI).notes == ()
 
 
