@@ -75,9 +75,12 @@ def geometry_problems(pattern, branch):
         same = pattern.classes[i] == pattern.classes[j]
         if same != is_zero(cross(pairs[i].direction, pairs[j].direction)):
             problems.append(f"axes {i},{j}: parallel is {not same}, pattern says {same}")
+    # an S's three axes are a convention of branch_pairs (x, y, z), not axes of the
+    # pattern: a right angle between one of them and the next joint's axis is no relation
+    s_axes = {i for i, _ in inside_s}
     for i, j in zip(range(n), range(1, n)):
         ci, cj = pattern.classes[i], pattern.classes[j]
-        if ci == cj or (i, j) in inside_s:
+        if ci == cj or (i, j) in inside_s or i in s_axes or j in s_axes:
             continue
         wanted = tuple(sorted((ci, cj))) in pattern.perpendicular
         if wanted != (dot(pairs[i].direction, pairs[j].direction) == 0):
