@@ -64,7 +64,6 @@ def measure(target: str, max_joints: int, out: str | None = None) -> dict:
             "rejected_by_verification": counts["rejected_by_verification"],
             "candidate_mechanisms": counts["candidate_mechanisms"],
             "assemblies_evaluated": counts["assemblies_evaluated"],
-            "non_minimal_removed": counts.get("non_minimal_removed", 0),
             "accidents": len(accidents), "accident_rows": accidents, "seconds": seconds}
 
 
