@@ -251,14 +251,16 @@ def test_forced_direction_relations_are_accepted_and_named():
                        "axis 1 (R1) ∥ axis 4 (R4)",)
     stated = pairs("⊥", ["R1", "R2", "R3"]) | {("⊥", "R2", "R4"), ("⊥", "R3", "R4")}
     assert found_relations(m) == stated | {("∥", "R1", "R4")}
-    # axis 1 of every leg ⊥ d and ⊥ d2: either d ∥ d2, or every axis 1 is d × d2;
-    # the builder keeps the more general instance (one implied relation, not three)
+    # axis 1 of every leg ⊥ d and ⊥ d2: either d ∥ d2, or every axis 1 is d × d2; with
+    # d ∥ d2 axes 2 and 3 of a leg are parallel lines whose offset lies in the plane of the
+    # other translations (more relations between groups), so the builder keeps d × d2
     legs = build_mechanism("3-{-R⊥R-R∥R⊥P-; 5∥1}[2∥d, 3∥d2]", seed=0)
     assert legs.notes == ("relations implied by the structure, true in every instance: "
-                          "axis 2 of branch 1 (R12) ∥ axis 3 of branch 1 (R13)",)
+                          "axis 1 of branch 1 (R11) ∥ axis 1 of branch 2 (R21); "
+                          "axis 1 of branch 1 (R11) ∥ axis 1 of branch 3 (R31); "
+                          "axis 1 of branch 2 (R21) ∥ axis 1 of branch 3 (R31)",)
     firsts = [b.joints[0].axis for b in legs.branches]
-    assert all(any(cross(u, v)) for u, v in combinations(firsts, 2))
-    assert _det(*firsts) == 0                              # all ⊥ d ∥ d2
+    assert all(not any(cross(u, v)) for u, v in combinations(firsts, 2))     # all ∥ d × d2
     assert build_mechanism(TSAI).notes == ()
 
 
@@ -267,9 +269,12 @@ def test_assembly_can_make_axes_of_different_branches_one_line():
     centres = {b.joints[1].point for b in m.branches}
     first_axes = {b.joints[1].axes[0] for b in m.branches}
     assert len(centres) == 1 and len(first_axes) == 1     # U·1a of every leg: one line
-    # axis 1 of every leg ⊥ d and ⊥ d2 (through axis 2): the instance has d ∥ d2 and says so
+    # axis 1 of every leg ⊥ d and ⊥ d2 (through axis 2): d ∥ d2 would also solve it, but
+    # two names are two directions, so every axis 1 is d × d2, and the instance says so
     assert m.notes == ("relations implied by the structure, true in every instance: "
-                       "direction d ∥ axis 2 of branch 1 (U12a)",)
+                       "axis 1 of branch 1 (P11) ∥ axis 1 of branch 2 (P21); "
+                       "axis 1 of branch 1 (P11) ∥ axis 1 of branch 3 (P31); "
+                       "axis 1 of branch 2 (P21) ∥ axis 1 of branch 3 (P31)",)
     with pytest.raises(NotationError, match="unless they are coaxial"):
         parse_structure("2-{-R-R-R-}[1∥d, 3∥d, 1,3@o]")     # inside one branch: say coaxial
 
@@ -558,7 +563,7 @@ def test_empty_text_and_wrong_types():
 def test_impossible_or_forcing_relations_are_refused_when_building():
     with pytest.raises(NotationError, match="cannot all hold in space"):
         build_mechanism("R⊥R⊥R⊥R; 1⊥3, 2⊥4, 1⊥4")       # four mutually ⊥ directions
-    with pytest.raises(NotationError, match="are the same point"):
+    with pytest.raises(NotationError, match="pass through one point"):
         # three lines meeting pairwise at three points: the builder draws directions first
         build_mechanism("R-R-R; concurrent(1,2), concurrent(2,3), concurrent(1,3)")
     with pytest.raises(NotationError, match="contradictory relations"):
