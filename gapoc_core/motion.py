@@ -200,24 +200,40 @@ def float_pose(branches_pairs, reference_point, scale_length: float) -> FloatPos
     return FloatPose(tuple(home), angles, scale_length)
 
 
+_IDENTITY = np.eye(3)
+_IDENTITY.flags.writeable = False     # shared: every use makes a new array
+
+
+def _cross(a, b):
+    """``np.cross`` of two 3-vectors, the same products and differences, without its overhead.
+
+    >>> a, b = np.array([0.3, -1.7, 2.9]), np.array([1.1, 0.25, -4.0])
+    >>> bool(np.array_equal(_cross(a, b), np.cross(a, b)))
+    True
+    """
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def _rodrigues(axis, angle):
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    return _IDENTITY + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
 
 
 def _branch_state(entries, angles):
     """Twists (ω, v at the moving o′) of one branch and its platform motion."""
-    rot, trans = np.eye(3), np.zeros(3)
+    rot, trans = _IDENTITY, np.zeros(3)
     current = []
     for (kind, direction, extra, pitch), angle in zip(entries, angles):
         d = rot @ direction
         if kind == "P":
             current.append((kind, d, None, 0.0))
-            own_r, own_t = np.eye(3), angle * direction
+            own_r, own_t = _IDENTITY, angle * direction
         elif kind == "Pa":
             turned = _rodrigues(direction, angle) @ extra
             current.append((kind, d, rot @ turned, 0.0))
-            own_r, own_t = np.eye(3), turned - extra
+            own_r, own_t = _IDENTITY, turned - extra
         else:
             p = rot @ extra + trans
             current.append((kind, d, p, pitch))
@@ -235,9 +251,9 @@ def _twists(current, origin):
         if kind == "P":
             rows.append(np.concatenate([np.zeros(3), d]))
         elif kind == "Pa":
-            rows.append(np.concatenate([np.zeros(3), np.cross(d, extra)]))
+            rows.append(np.concatenate([np.zeros(3), _cross(d, extra)]))
         else:
-            rows.append(np.concatenate([d, np.cross(extra - origin, d) + pitch * d]))
+            rows.append(np.concatenate([d, _cross(extra - origin, d) + pitch * d]))
     return np.array(rows).reshape(-1, 6)
 
 

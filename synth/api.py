@@ -20,6 +20,7 @@ True
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field, make_dataclass
 from types import MappingProxyType
 from typing import Any, Mapping, Sequence
@@ -31,14 +32,14 @@ from .output import OUTPUT_FIELDS
 from .ranking import rank_result
 from .search import SynthesisResult
 
-__all__ = ["synthesize", "Catalogue", "CatalogueRow", "SYNTHESIS_OPTIONS"]
+__all__ = ["synthesize", "Catalogue", "CatalogueRow", "SYNTHESIS_OPTIONS", "rule_check_text"]
 
 #: the keyword options of :func:`synthesize` and their defaults
 SYNTHESIS_OPTIONS = MappingProxyType({
     "branches": None, "max_joints": 5, "helical": False, "allow_redundant": False,
     "allow_idle": False, "mixed": False, "jobs": 1, "backend": "loky", "scheduler": None,
     "progress": False, "cache": True, "max_perpendicular": 1,
-    "joint_types": ("R", "P", "Pa"),
+    "joint_types": ("R", "P", "Pa"), "check_rules": False,
 })
 
 CatalogueRow = make_dataclass(
@@ -81,6 +82,12 @@ class Catalogue:
                              f"({', '.join(self.targets)}); read counts_by_target[target]")
         return self.counts_by_target[self.targets[0]]
 
+    @property
+    def disagreements(self) -> tuple:
+        """With ``check_rules``: ``(key, engine numbers, rules' numbers)`` of every branch
+        pattern where Yang's rules and the GA engine differ (empty when they agree)."""
+        return self._results[0].disagreements if self._results else ()
+
     def write(self, out_dir, *, keep_rejected: bool = False, sort: str | None = None,
               filters: Mapping[str, Any] | None = None, page: bool = True,
               jobs: int = 1) -> None:
@@ -99,7 +106,30 @@ class Catalogue:
         """The terminal summary the CLI prints (one table per target)."""
         from .output import summary_table
 
-        return "\n".join(summary_table(result) for result in self._results)
+        lines = [summary_table(result) for result in self._results]
+        if any("rule_disagreements" in result.counts for result in self._results):
+            lines.append(rule_check_text(self.disagreements))
+        return "\n".join(lines)
+
+
+def rule_check_text(disagreements, limit: int = 20) -> str:
+    """The ``--check-rules`` verdict: agreement, or the patterns where rules and engine differ.
+
+    >>> print(rule_check_text(()))
+    check-rules: Yang's rules and the GA engine agree on every pattern
+    >>> print(rule_check_text([("R.R|0.0|||", (2, 1, 1, 2), (2, 1, 1, 1))]))
+    check-rules: 1 pattern where Yang's rules and the GA engine disagree (engine → rules, numbers dim r t span):
+      R.R|0.0|||  (2, 1, 1, 2) → (2, 1, 1, 1)
+    """
+    if not disagreements:
+        return "check-rules: Yang's rules and the GA engine agree on every pattern"
+    count = len(disagreements)
+    lines = [f"check-rules: {count} pattern{'s' if count != 1 else ''} where Yang's rules and "
+             f"the GA engine disagree (engine → rules, numbers dim r t span):"]
+    lines += [f"  {key}  {engine} → {rules}" for key, engine, rules in disagreements[:limit]]
+    if count > limit:
+        lines.append(f"  ... {count - limit} more (Catalogue.disagreements lists them all)")
+    return "\n".join(lines)
 
 
 def _catalogue(results: Sequence[SynthesisResult]) -> Catalogue:
@@ -142,7 +172,10 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     Options (keywords, defaults in :data:`SYNTHESIS_OPTIONS`): ``branches``,
     ``max_joints``, ``helical``, ``allow_redundant``, ``allow_idle``,
     ``mixed``, ``jobs``, ``backend``, ``scheduler``, ``progress``, ``cache``,
-    ``max_perpendicular``, ``joint_types``.  An unknown option is refused by name.
+    ``max_perpendicular`` (an integer ≥ 0), ``joint_types``, ``check_rules`` (the
+    engine on every branch pattern, disagreements with Yang's rules listed by
+    :meth:`Catalogue.summary` and ``Catalogue.disagreements``).  An unknown
+    option is refused by name.
 
     >>> synthesize("3T0R", max_joint=3)
     Traceback (most recent call last):
@@ -155,6 +188,40 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     if unknown:
         raise GapocError(f"unknown option {', '.join(unknown)}; the options are "
                          f"{', '.join(SYNTHESIS_OPTIONS)}")
+    from .library import build_library
+    from .targets import parse_target
+
     settings = {**SYNTHESIS_OPTIONS, **options}
     settings["joint_types"] = tuple(settings["joint_types"])
-    return _catalogue([rank_result(run(name, **settings)) for name in target_names(target)])
+    names = target_names(target)
+    _check_options(settings)
+    # one library for the union of the targets: the rules choose once, the engine runs once
+    started = time.perf_counter()
+    library = build_library(
+        settings["max_joints"], helical=settings["helical"],
+        allow_redundant=settings["allow_redundant"],
+        max_perpendicular=settings["max_perpendicular"], joint_types=settings["joint_types"],
+        jobs=settings["jobs"], backend=settings["backend"], scheduler=settings["scheduler"],
+        progress=settings["progress"], cache=settings["cache"],
+        targets=[parse_target(name) for name in names], check_rules=settings["check_rules"])
+    built = round(time.perf_counter() - started, 3)
+    results = [run(name, **settings, library=library) for name in names]
+    results[0].seconds["library"] = built        # the one library, built before the first
+    return _catalogue([rank_result(result) for result in results])
+
+
+def _check_options(settings) -> None:
+    """The checks the library would make later, made before it is built."""
+    max_joints, jobs, branches = settings["max_joints"], settings["jobs"], settings["branches"]
+    if branches is not None and branches < 2:
+        raise GapocError(f"branches must be at least 2 for a parallel mechanism, got {branches}")
+    if isinstance(max_joints, bool) or not isinstance(max_joints, int) \
+            or not 1 <= max_joints <= 6:
+        raise GapocError(f"max_joints must be between 1 and 6, got {max_joints}")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise GapocError(f"jobs must be at least 1, got {jobs}")
+    unknown = [j for j in settings["joint_types"] if j not in ("R", "P", "Pa", "H")]
+    if unknown or not settings["joint_types"]:
+        raise GapocError(f"joint_types: unknown joint type(s) "
+                         f"{', '.join(map(str, unknown)) or '(none given)'}; "
+                         f"choose among R, P, Pa, H")

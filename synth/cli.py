@@ -64,6 +64,11 @@ def _target_texts(targets, targets_file) -> list:
               show_default=True)
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
 @click.option("--no-cache", is_flag=True, help="Recompute the branch library.")
+@click.option("--max-perpendicular", type=int, default=1, show_default=True, metavar="N",
+              help="Most right angles (perpendicular class pairs) per branch pattern.")
+@click.option("--check-rules", is_flag=True,
+              help="Run the GA engine on every branch pattern and report where Yang's union "
+                   "rules disagree (the rows are the same as without it).")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @click.option("--sort", metavar="COLUMN",
               help="Order the CSV and the page by this column (default: the practical score).")
@@ -78,7 +83,7 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--no-page", is_flag=True, help="Do not write index.html and sketches/.")
 def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helical, joint_types,
                allow_redundant, allow_idle, mixed, keep_rejected, jobs, backend, scheduler, no_cache,
-               quiet, sort, max_joints_per_leg, max_over_constraints, max_kappa, base_actuated,
+               max_perpendicular, check_rules, quiet, sort, max_joints_per_leg, max_over_constraints, max_kappa, base_actuated,
                no_parallelogram, no_page):
     """Which mechanisms have this motion?  Writes OUT/catalogue.csv, OUT/mechanisms/ and the
     page OUT/index.html with OUT/sketches/."""
@@ -100,7 +105,8 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
         catalogue = run(texts, branches=branches, max_joints=max_joints, helical=with_helical,
                         allow_redundant=allow_redundant, allow_idle=allow_idle, mixed=mixed,
                         jobs=jobs, backend=backend, scheduler=scheduler, progress=progress,
-                        cache=not no_cache,
+                        cache=not no_cache, max_perpendicular=max_perpendicular,
+                        check_rules=check_rules,
                         joint_types=tuple(j.strip() for j in joint_types.split(",")
                                           if j.strip()))
         catalogue.write(out_dir, keep_rejected=keep_rejected, sort=sort, filters=filters,
@@ -109,5 +115,9 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
         fail(error, FLAGS)
     if not quiet:
         click.echo(catalogue.summary())
+    elif check_rules and catalogue.disagreements:
+        from .api import rule_check_text
+
+        click.echo(rule_check_text(catalogue.disagreements), err=True)
         page = "" if no_page else f", {out_dir}/index.html"
         click.echo(f"wrote {out_dir}/catalogue.csv, {out_dir}/mechanisms/{page}")

@@ -1,8 +1,26 @@
-"""The branch library: every enumerated pattern with its exact POC numbers.
+"""The branch library: the enumerated patterns with their exact POC numbers.
 
-The library does not depend on the target, so one run serves every target,
-and it is cached on disk (``$GAPOC_CACHE``, else ``~/.cache/gapoc``): a
+Yang's union rules decide first.  :func:`gapoc.rules.union.predict_poc`
+gives every enumerated pattern its numbers (dim, r, t, span) symbolically;
+with ``targets`` only the patterns that can take part in one of them (at
+least ``a`` translations and ``b`` rotations, dim < 6 unless the target is
+6-dimensional, not rank-degenerate unless redundancy is allowed) and the
+weaker patterns the essential-relation test must compare them with (those
+the rules give the same numbers) go to the GA engine
+(:func:`gapoc.synth.branches.branch_record`), which computes their records
+exactly: persistence and the qualified POC text need an instance.  Without
+``targets`` the engine computes every pattern (the whole library).  With
+``check_rules`` the engine computes every pattern and every weaker pattern,
+the selection is made from the engine's numbers alone, and every pattern
+whose predicted numbers differ from the engine's is listed in
+``Library.disagreements`` (``counts["rule_disagreements"]``).
+
+Records are cached on disk per key (``$GAPOC_CACHE``, else
+``~/.cache/gapoc``; records accumulate in one file per enumeration): a
 record is a pure function of its pattern key and of :data:`LIBRARY_VERSION`.
+The selection itself (kept keys and counts) is cached per options and
+targets, keyed also by a hash of the rule and pattern sources, so a warm
+run neither enumerates nor predicts.
 
 A pattern is kept for synthesis when it is not rank-degenerate (unless
 redundancy is allowed), its relations persist (or are conditional, see
@@ -17,19 +35,33 @@ Examples
 >>> lib = build_library(3, jobs=1, cache=False)
 >>> lib.counts["enumerated"], lib.counts["kept"] > 0
 (267, True)
+>>> ruled = build_library(3, jobs=1, cache=False, targets=[(3, 0)])
+>>> ruled.counts["engine_records"] < ruled.counts["enumerated"] == 267
+True
+>>> set(ruled.kept) == {k for k in lib.kept if lib.records[k].translations >= 3
+...                     and lib.records[k].dim < 6}
+True
+>>> checked = build_library(3, jobs=1, cache=False, targets=[(3, 0)], check_rules=True)
+>>> checked.kept == ruled.kept, checked.counts["rule_disagreements"], checked.disagreements
+(True, 0, ())
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from gapoc.errors import GapocError
 
 from .branches import BranchRecord, branch_record, branch_records, weaker_keys
 from .parallel import chunked, run_tasks
-from .patterns import enumerate_patterns, pattern_key
+from .patterns import enumerate_patterns, parse_key, pattern_key
 
-__all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory"]
+__all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory", "can_take_part",
+           "rule_screen", "check_targets"]
 
 #: bump when a change alters any record
 LIBRARY_VERSION = 12
@@ -39,9 +71,10 @@ _CHUNK = 400
 
 @dataclass(frozen=True)
 class Library:
-    records: dict          # key -> BranchRecord, every enumerated pattern
+    records: dict          # key -> BranchRecord: every pattern the engine computed (or cached)
     kept: tuple            # keys kept for synthesis, in enumeration order
     counts: dict
+    disagreements: tuple = ()   # (key, engine numbers, predicted numbers), with check_rules
 
 
 def cache_directory() -> str:
@@ -74,13 +107,125 @@ def _save_cache(path, records):
         pass  # a cache that cannot be written only costs time
 
 
-def _essential(key, records):
+def _source_digest() -> str:
+    """A hash of the sources a selection depends on: the rules, patterns, branches, library."""
+    import gapoc.rules
+
+    here = Path(__file__).resolve().parent
+    files = sorted(Path(gapoc.rules.__file__).resolve().parent.glob("*.py"))
+    files += [here / "patterns.py", here / "branches.py", here / "library.py"]
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _selection_path(options) -> str:
+    text = json.dumps(options, sort_keys=True)
+    name = hashlib.sha256(f"{text}#{_source_digest()}".encode()).hexdigest()[:20]
+    return os.path.join(cache_directory(), f"selection-v{LIBRARY_VERSION}-{name}.json")
+
+
+def _load_selection(path, records_path):
+    """A cached selection and the records of its kept keys, or None."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            saved = json.load(handle)
+        kept, counts = tuple(saved["kept"]), dict(saved["counts"])
+    except (OSError, ValueError, TypeError, KeyError):
+        return None
+    records = _load_cache(records_path)
+    if records is None or any(k not in records for k in kept):
+        return None
+    return Library(records, kept, counts)
+
+
+def check_targets(targets) -> tuple:
+    """The targets as a sorted tuple of ``(a, b)`` pairs, checked.
+
+    >>> check_targets([(3, 0), (0, 3), (3, 0)])
+    ((0, 3), (3, 0))
+    >>> check_targets([(4, 0)])
+    Traceback (most recent call last):
+    ...
+    gapoc.errors.GapocError: targets must be (a, b) pairs with 0 ≤ a, b ≤ 3 and a + b ≥ 1, got (4, 0)
+    """
+    out = set()
+    for target in targets:
+        try:
+            a, b = (int(x) for x in target)
+        except (TypeError, ValueError):
+            raise GapocError(f"targets must be (a, b) pairs such as (3, 0), got {target!r}") \
+                from None
+        if not (0 <= a <= 3 and 0 <= b <= 3 and a + b >= 1):
+            raise GapocError(f"targets must be (a, b) pairs with 0 ≤ a, b ≤ 3 and a + b ≥ 1, "
+                             f"got {target!r}")
+        out.add((a, b))
+    if not out:
+        raise GapocError("targets must name at least one (a, b) pair")
+    return tuple(sorted(out))
+
+
+def can_take_part(numbers, freedom: int, targets, allow_redundant: bool = False) -> bool:
+    """Whether a branch with these POC numbers can be a leg of a mechanism of some target.
+
+    The test of :func:`gapoc.synth.search.branch_candidates` (at least ``a``
+    translations and ``b`` rotations, dim < 6 unless the target is
+    6-dimensional) and of the library (an instance exists, not
+    rank-degenerate unless ``allow_redundant``).
+
+    >>> can_take_part((3, 0, 3, 3), 3, [(3, 0)]), can_take_part((3, 1, 2, 2), 3, [(3, 0)])
+    (True, False)
+    >>> can_take_part((3, 1, 2, 2), 4, [(2, 1)]), can_take_part((3, 1, 2, 2), 4, [(2, 1)], True)
+    (False, True)
+    """
+    dim, rotations, translations, _ = numbers
+    if not dim or (dim < freedom and not allow_redundant):
+        return False
+    return any(translations >= a and rotations >= b and (dim < 6 or a + b == 6)
+               for a, b in targets)
+
+
+def rule_screen(task):
+    """The rules' verdict on a chunk of keys: ``[(numbers, ties or None), ...]``.
+
+    ``task`` is ``(keys, targets, allow_redundant)``.  For each key, its
+    predicted numbers and, when it can take part in a target, the weaker
+    keys (:func:`gapoc.synth.branches.weaker_keys`) the rules give the same
+    numbers: only those can make one of its relations inessential.
+
+    >>> rule_screen((["R.R.R|0.0.0|||", "P.P.P|0.1.2|||"], [(3, 0)], False))
+    [((3, 1, 2, 2), None), ((3, 0, 3, 3), [])]
+    """
+    from gapoc.rules.union import predict_key, predict_poc
+
+    keys, targets, allow_redundant = task
+    out = []
+    for key in keys:
+        pattern = parse_key(key)
+        numbers = predict_poc(pattern).numbers
+        if not can_take_part(numbers, pattern.size, targets, allow_redundant):
+            out.append((numbers, None))
+            continue
+        out.append((numbers, [w for w in weaker_keys(key) if predict_key(w).numbers == numbers]))
+    return out
+
+
+def _predicted_numbers(keys):
+    from gapoc.rules.union import predict_key
+
+    return [predict_key(k).numbers for k in keys]
+
+
+def _essential(key, records, weaker=None):
+    """No weaker pattern (``weaker``, else every one) has this record's numbers and text."""
     record = records[key]
-    for weaker in weaker_keys(key):
-        other = records.get(weaker)
+    for other_key in weaker_keys(key) if weaker is None else weaker:
+        other = records.get(other_key)
         if other is None:
-            other = branch_record(weaker)
-            records[weaker] = other
+            other = branch_record(other_key)
+            records[other_key] = other
         if other.dim and other.numbers == record.numbers and other.text == record.text:
             return False
     return True
@@ -89,29 +234,117 @@ def _essential(key, records):
 def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant: bool = False,
                   max_perpendicular: int = 1, joint_types=("R", "P", "Pa"), jobs: int = 1,
                   backend: str = "loky", scheduler=None, progress: bool = False,
-                  cache: bool = True) -> Library:
-    """Enumerate patterns, compute their records (cached), and keep the useful ones."""
+                  cache: bool = True, targets=None, check_rules: bool = False) -> Library:
+    """Enumerate patterns, let the rules choose, compute the engine's records, keep the useful.
+
+    ``targets`` (``[(a, b), ...]``, the union of a run's targets): only what
+    can take part in one of them reaches the engine and the selection; None:
+    every pattern (the whole library).  ``check_rules``: the engine on
+    every pattern, disagreements with the rules listed.
+    """
+    if isinstance(max_perpendicular, bool) or not isinstance(max_perpendicular, int) \
+            or max_perpendicular < 0:
+        raise GapocError(f"max_perpendicular must be an integer ≥ 0, got {max_perpendicular!r}")
+    targets = None if targets is None else check_targets(targets)
+    records_path = _cache_path(max_joints, helical, max_perpendicular, joint_types)
+    selection_path = None
+    if targets is not None and not check_rules and cache:
+        selection_path = _selection_path({
+            "max_joints": max_joints, "helical": helical, "allow_redundant": allow_redundant,
+            "max_perpendicular": max_perpendicular, "joint_types": sorted(joint_types),
+            "targets": targets})
+        warm = _load_selection(selection_path, records_path)
+        if warm is not None:
+            return warm
     keys = [pattern_key(p) for p in enumerate_patterns(max_joints, helical,
                                                        max_perpendicular=max_perpendicular,
                                                        joint_types=joint_types)]
-    path = _cache_path(max_joints, helical, max_perpendicular, joint_types)
-    records = _load_cache(path) if cache else None
-    if records is None or any(k not in records for k in keys):
-        chunks = chunked(keys, _CHUNK)
-        results = run_tasks(branch_records, chunks, jobs=jobs, backend=backend,
-                            scheduler=scheduler, label="branches", progress=progress)
-        records = {r.key: r for chunk in results for r in chunk}
-        if cache:
-            _save_cache(path, records)
-    usable = [k for k in keys if records[k].dim
+    cached = (_load_cache(records_path) if cache else None) or {}
+    records = dict(cached)
+
+    def run(function, tasks, label):
+        return run_tasks(function, tasks, jobs=jobs, backend=backend, scheduler=scheduler,
+                         label=label, progress=progress)
+
+    def compute(needed):
+        missing = [k for k in needed if k not in records]
+        for chunk in run(branch_records, chunked(missing, _CHUNK), "branches"):
+            records.update((r.key, r) for r in chunk)
+
+    if targets is None or check_rules:
+        library = _engine_library(keys, records, compute, run, targets, allow_redundant,
+                                  check_rules)
+    else:
+        library = _rules_first_library(keys, records, compute, run, targets, allow_redundant)
+    if cache and len(records) > len(cached):
+        _save_cache(records_path, records)
+    if selection_path is not None:
+        from gapoc.mechanism_file import write_atomically
+
+        try:
+            write_atomically(selection_path, json.dumps({"kept": list(library.kept),
+                                                         "counts": library.counts}))
+        except OSError:
+            pass
+    return library
+
+
+def _select(candidates, records, allow_redundant, weaker_of):
+    """The kept keys among ``candidates`` and the counts of what was left out."""
+    usable = [k for k in candidates if records[k].dim
               and (allow_redundant or not records[k].degenerate)
               and (records[k].persistent or records[k].conditional)]
-    kept = tuple(k for k in usable if _essential(k, records))
+    kept = tuple(k for k in usable if _essential(k, records, weaker_of(k)))
+    return kept, {
+        "not_persistent": sum(1 for k in candidates if not records[k].persistent
+                              and not records[k].conditional),
+        "conditional": sum(1 for k in candidates if records[k].conditional),
+        "inessential_relations": len(usable) - len(kept),
+        "kept": len(kept)}
+
+
+def _rules_first_library(keys, records, compute, run, targets, allow_redundant):
+    screened = [item for chunk in run(rule_screen, [(chunk, targets, allow_redundant)
+                                                    for chunk in chunked(keys, _CHUNK)],
+                                      "rules")
+                for item in chunk]
+    ties = {k: t for k, (_, t) in zip(keys, screened) if t is not None}
+    candidates = [k for k in keys if k in ties]
+    compute(list(dict.fromkeys(candidates + [w for k in candidates for w in ties[k]])))
+    # the engine's numbers decide: a candidate the engine places elsewhere is dropped
+    candidates = [k for k in candidates if can_take_part(records[k].numbers, records[k].freedom,
+                                                         targets, allow_redundant)]
+    kept, counts = _select(candidates, records, allow_redundant, ties.get)
+    sizes = [parse_key(k).size for k in keys]
+    counts = {"enumerated": len(keys),
+              "rank_degenerate": sum(1 for (numbers, _), size in zip(screened, sizes)
+                                     if numbers[0] < size),
+              "ruled_out": len(keys) - len(ties),
+              "engine_records": len(set(ties) | {w for t in ties.values() for w in t}),
+              **counts}
+    return Library(records, kept, counts)
+
+
+def _engine_library(keys, records, compute, run, targets, allow_redundant, check_rules):
+    compute(keys)
+    candidates = keys if targets is None else [
+        k for k in keys if can_take_part(records[k].numbers, records[k].freedom, targets,
+                                         allow_redundant)]
+    checked = list(keys)
+    if check_rules:   # every weaker pattern too, in parallel, before the selection reads them
+        checked = list(dict.fromkeys(keys + [w for k in candidates for w in weaker_keys(k)]))
+        compute(checked)
+    kept, counts = _select(candidates, records, allow_redundant, lambda key: None)
     counts = {"enumerated": len(keys),
               "rank_degenerate": sum(1 for k in keys if records[k].degenerate),
-              "not_persistent": sum(1 for k in keys if not records[k].persistent
-                                    and not records[k].conditional),
-              "conditional": sum(1 for k in keys if records[k].conditional),
-              "inessential_relations": len(usable) - len(kept),
-              "kept": len(kept)}
-    return Library(records, kept, counts)
+              **({} if targets is None else {"ruled_out": len(keys) - len(candidates)}),
+              **({"engine_records": len(checked)} if check_rules else {}),
+              **counts}
+    disagreements = ()
+    if check_rules:
+        predicted = [n for chunk in run(_predicted_numbers, chunked(checked, _CHUNK), "rules")
+                     for n in chunk]
+        disagreements = tuple((k, records[k].numbers, p) for k, p in zip(checked, predicted)
+                              if records[k].numbers != p)
+        counts["rule_disagreements"] = len(disagreements)
+    return Library(records, kept, counts, disagreements)

@@ -102,6 +102,7 @@ class SynthesisResult:
     counts: dict = field(default_factory=dict)
     mechanisms: dict = field(default_factory=dict)   # row id -> Mechanism
     seconds: dict = field(default_factory=dict)      # wall time of each stage
+    disagreements: tuple = ()    # (key, engine numbers, predicted numbers), with check_rules
 
 
 def mechanism_numbers(mechanism: Mechanism, span=Subspace.span) -> dict:
@@ -367,12 +368,16 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                allow_redundant: bool = False, allow_idle: bool = False, mixed: bool = False,
                jobs: int = 1, backend: str = "loky", scheduler=None, progress: bool = False,
                cache: bool = True, max_perpendicular: int = 1,
-               joint_types=("R", "P", "Pa")) -> SynthesisResult:
+               joint_types=("R", "P", "Pa"), check_rules: bool = False,
+               library=None) -> SynthesisResult:
     """Run the whole synthesis for one target (see the module docstring).
 
     With ``mixed``, also mechanisms whose legs have different POC sets: one
     representative mechanism per multiset of POC classes and minimal uniform
-    assembly (:mod:`gapoc.synth.mixed`).
+    assembly (:mod:`gapoc.synth.mixed`).  The branch library is built for
+    this target (rules first, :mod:`gapoc.synth.library`; the engine on
+    every pattern with ``check_rules``) unless ``library`` is given, built
+    with the same options for a set of targets that includes this one.
     """
     a, b = parse_target(target)
     if not 1 <= max_joints <= 6:
@@ -392,10 +397,12 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
         clock.append(time.perf_counter())
         return round(clock[-1] - clock[-2], 3)
 
-    library = build_library(max_joints, helical=helical, allow_redundant=allow_redundant,
-                            max_perpendicular=max_perpendicular, joint_types=tuple(joint_types),
-                            jobs=jobs, backend=backend,
-                            scheduler=scheduler, progress=progress, cache=cache)
+    if library is None:
+        library = build_library(max_joints, helical=helical, allow_redundant=allow_redundant,
+                                max_perpendicular=max_perpendicular,
+                                joint_types=tuple(joint_types), jobs=jobs, backend=backend,
+                                scheduler=scheduler, progress=progress, cache=cache,
+                                targets=[(a, b)], check_rules=check_rules)
     seconds = {"library": lap()}
     candidates = branch_candidates(library, a, b)
     tasks = [AssemblyTask(k, a, b, n, allow_idle, library.records[k].numbers)
@@ -449,7 +456,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                    "rejected_by_verification": len(rejected)})
     counts.update(mixed_counts)
     return SynthesisResult(name, out_rows[:len(rows)], out_rows[len(rows):], counts, mechanisms,
-                           seconds)
+                           seconds, library.disagreements)
 
 
 def _evaluate_chunk(tasks):
