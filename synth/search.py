@@ -43,13 +43,14 @@ from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
                        structure_notation)
 from .branches import generic_reference_point, instance_seed
-from .library import build_library
+from .library import build_library, cache_directory
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
                     mixed_assembly_words, mixed_leg_sets, mixed_structure)
 from .naming import known_name
 from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
+from .task_cache import TaskCache, cached_results
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
            "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
@@ -407,12 +408,19 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     candidates = branch_candidates(library, a, b)
     tasks = [AssemblyTask(k, a, b, n, allow_idle, library.records[k].numbers)
              for k in candidates]
-    chunks = chunked(tasks, 16)
-    evaluated = run_tasks(_evaluate_chunk, chunks, jobs=jobs, backend=backend,
-                          scheduler=scheduler, label="assemblies", progress=progress)
-    accepted = [(key, option) for chunk in evaluated for key, options, _ in chunk
-                for option in options]
-    assemblies_tried = sum(count for chunk in evaluated for _, _, count in chunk)
+    store = TaskCache(cache_directory()) if cache else None
+
+    def chunked_runner(function, size, label):
+        def run(_, missing):
+            chunks = run_tasks(function, chunked(missing, size), jobs=jobs, backend=backend,
+                               scheduler=scheduler, label=label, progress=progress)
+            return [result for chunk in chunks for result in chunk]
+        return run
+
+    evaluated = cached_results(store, evaluate_assemblies, tasks,
+                               chunked_runner(_evaluate_chunk, 16, "assemblies"))
+    accepted = [(key, option) for key, options, _ in evaluated for option in options]
+    assemblies_tried = sum(count for _, _, count in evaluated)
     seconds["assemblies"] = lap()
     verify_tasks = [VerifyTask(key, option, a, b, n, allow_idle, library.records[key].numbers)
                     for key, option in accepted]
@@ -429,10 +437,13 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
                                            tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
-    results = run_tasks(_verify_chunk, chunked(verify_tasks, 4), jobs=jobs, backend=backend,
-                        scheduler=scheduler, label="verification", progress=progress)
+    results = cached_results(store, verify_candidate, verify_tasks,
+                             chunked_runner(_verify_chunk, 4, "verification"))
+    if store is not None:
+        store.save()
     seconds["verification"] = lap()
-    pairs = [pair for chunk in results for pair in chunk]
+    # copies: the rows are completed below, the cached results stay as computed
+    pairs = [(dict(row), mechanism) for row, mechanism in results]
     pairs.sort(key=lambda p: (p[0]["_freedom"], p[0]["structure"]))
     rows, rejected, mechanisms = [], [], {}
     name = target_name(a, b)

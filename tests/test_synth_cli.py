@@ -54,8 +54,10 @@ def jobs_runs(tmp_path_factory, cli_env):
     folders = {}
     for jobs in (1, 2):
         out = base / f"jobs{jobs}"
-        done = run_cli(["--target", "1T0R", "--max-joints", 3, "--out", out, "--jobs", jobs],
-                       cli_env)
+        # the second run computes everything again: nothing read from the first's caches
+        fresh = ["--no-cache"] if jobs == 2 else []
+        done = run_cli(["--target", "1T0R", "--max-joints", 3, "--out", out, "--jobs", jobs]
+                       + fresh, cli_env)
         assert done.returncode == 0, done.stderr
         assert "wrote" in done.stdout and "1T0R:" in done.stdout
         folders[jobs] = out
@@ -100,7 +102,7 @@ def test_dask_backend_gives_the_same_rows(synthesis, synth_cache):
     reference = synthesis("1T0R", max_joints=3)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
-        result = synthesize("1T0R", max_joints=3, backend="dask",
+        result = synthesize("1T0R", max_joints=3, backend="dask", cache=False,
                             scheduler=cluster.scheduler_address)
 
     def public(rows):
@@ -177,9 +179,31 @@ def test_a_malformed_target_in_a_file_exits_2(tmp_path, cli_env):
     (["--joints", "R,Q"], ["Q", "R, P, Pa, H"]),
     ([], ["--target"]),                                   # no target at all
     (["--targets-file", "/nonexistent/targets.txt"], ["--targets-file"]),
+    (["--max-perpendicular", -1], ["--max-perpendicular", "-1", "≥ 0"]),
 ])
 def test_bad_options_exit_2(args, words, tmp_path, cli_env):
     out = tmp_path / "out"
     target = [] if not args or args[0] == "--targets-file" else ["--target", "1T0R"]
     done = run_cli(target + list(args) + ["--out", out], cli_env)
     _assert_clean_error(done, out, *words)
+
+
+def test_max_perpendicular_that_is_not_a_number_exits_2(tmp_path, cli_env):
+    out = tmp_path / "out"
+    done = run_cli(["--target", "1T0R", "--max-perpendicular", "two", "--out", out], cli_env)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "--max-perpendicular" in done.stderr and not out.exists()
+
+
+def test_max_perpendicular_reaches_the_enumeration(tmp_path, cli_env):
+    from gapoc.synth.patterns import enumerate_patterns
+
+    counts = {}
+    for n in (0, 2):
+        done = run_cli(["--target", "2T0R", "--max-joints", 3, "--max-perpendicular", n,
+                        "--out", tmp_path / f"p{n}", "--jobs", 1, "--no-page"], cli_env)
+        assert done.returncode == 0, done.stderr
+        counts[n] = int(done.stdout.split("(")[1].split(" branch patterns")[0])
+    for n, count in counts.items():
+        assert count == sum(1 for _ in enumerate_patterns(3, max_perpendicular=n))
+    assert counts[0] < counts[2]
