@@ -6,11 +6,13 @@ environment under ``--work`` (kept between runs, so the install is paid once);
 the current code runs from this checkout's interpreter.  Each case is run
 cold (a fresh ``GAPOC_CACHE``) for the baseline and the current code in
 alternation, ``--repeat`` times, and the median wall times and their ratio
-are printed as markdown, with the load average before and after, and whether
-the two catalogues are identical.  Nothing here asserts a time.
+are printed as markdown, with the load average before and after (and after
+each case), and whether the two catalogues are identical (with ``--warm``, the
+current code's warm catalogue too).  Nothing here asserts a time.
 
     python bench/bench_against_commit.py --case "3T0R" --case "3T0R --max-joints 4"
     python bench/bench_against_commit.py --nine          # the nine standard targets in one run
+    python bench/bench_against_commit.py --warm --case "3T0R" --case "3T0R --jobs 1"
 
 Each case is the argument list of ``synthesize`` after ``--target``; ``--jobs 2``
 and ``--quiet`` are added unless the case names them.
@@ -58,9 +60,10 @@ def _cases_args(case: str) -> list:
     return args
 
 
-def run_once(python: Path, args: list, out: Path) -> float:
-    """Wall seconds of one cold ``synthesize`` run writing into ``out``."""
-    env = dict(os.environ, GAPOC_CACHE=tempfile.mkdtemp(prefix="gapoc-bench-cache-"))
+def run_once(python: Path, args: list, out: Path, cache: str | None = None) -> float:
+    """Wall seconds of one ``synthesize`` run writing into ``out``: cold (a fresh cache
+    folder) unless ``cache`` names the folder of an earlier run (warm)."""
+    env = dict(os.environ, GAPOC_CACHE=cache or tempfile.mkdtemp(prefix="gapoc-bench-cache-"))
     start = time.perf_counter()
     subprocess.run([str(python), "-m", "gapoc.cli", "synthesize", *args, "--out", str(out)],
                    check=True, env=env, capture_output=True)
@@ -81,6 +84,8 @@ def main(argv=None) -> int:
     parser.add_argument("--work", type=Path, default=Path(tempfile.gettempdir()) / "gapoc-bench",
                         help="folder for the baseline's worktree and venv (kept)")
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--warm", action="store_true",
+                        help="after each cold run, the same command again on its cache")
     options = parser.parse_args(argv)
     cases = options.case + ([NINE] if options.nine else [])
     if not cases:
@@ -91,21 +96,35 @@ def main(argv=None) -> int:
                           capture_output=True, text=True).stdout.strip()
     print(f"load before: {os.getloadavg()[0]:.2f}; baseline {options.baseline}, current {head}")
     print()
-    print("| case | baseline s | current s | speed-up | same CSV |")
-    print("| --- | --- | --- | --- | --- |")
+    warm = " | baseline warm s | current warm s | warm speed-up" if options.warm else ""
+    print(f"| case | baseline s | current s | speed-up | same CSV{warm} | load |")
+    print("| --- " * (6 + 3 * options.warm) + "|")
     for case in cases:
         args = _cases_args(case)
-        times = {"old": [], "new": []}
+        times = {"old": [], "new": [], "old warm": [], "new warm": []}
         outs = {}
         for k in range(options.repeat):
             for name, python in (("old", old), ("new", Path(sys.executable))):
                 outs[name] = options.work / f"out-{name}-{k}"
-                times[name].append(run_once(python, args, outs[name]))
+                cache = tempfile.mkdtemp(prefix="gapoc-bench-cache-")
+                times[name].append(run_once(python, args, outs[name], cache))
                 print(f"  {name} {case}: {times[name][-1]:.1f} s", file=sys.stderr)
+                if options.warm:
+                    outs[f"{name} warm"] = options.work / f"out-{name}-warm-{k}"
+                    times[f"{name} warm"].append(run_once(python, args, outs[f"{name} warm"],
+                                                          cache))
+                    print(f"  {name} warm {case}: {times[f'{name} warm'][-1]:.1f} s",
+                          file=sys.stderr)
         before, after = statistics.median(times["old"]), statistics.median(times["new"])
         label = "nine standard targets" if case == NINE else case
+        same = same_catalogue(outs["old"], outs["new"])
+        columns = ""
+        if options.warm:
+            same = same and same_catalogue(outs["new"], outs["new warm"])
+            warm_old, warm_new = (statistics.median(times[n]) for n in ("old warm", "new warm"))
+            columns = f" | {warm_old:.1f} | {warm_new:.1f} | {warm_old / warm_new:.2f}×"
         print(f"| {label} | {before:.1f} | {after:.1f} | {before / after:.2f}× | "
-              f"{'yes' if same_catalogue(outs['old'], outs['new']) else 'no'} |")
+              f"{'yes' if same else 'no'}{columns} | {os.getloadavg()[0]:.2f} |", flush=True)
     print()
     print(f"load after: {os.getloadavg()[0]:.2f}")
     return 0
