@@ -200,8 +200,8 @@ def float_pose(branches_pairs, reference_point, scale_length: float) -> FloatPos
     return FloatPose(tuple(home), angles, scale_length)
 
 
-_IDENTITY = np.eye(3)
-_IDENTITY.flags.writeable = False     # shared: every use makes a new array
+_EYE3 = np.eye(3)
+_EYE3.flags.writeable = False     # shared: every use makes a new array
 
 
 def _cross(a, b):
@@ -218,22 +218,22 @@ def _cross(a, b):
 
 def _rodrigues(axis, angle):
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return _IDENTITY + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    return _EYE3 + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
 
 
 def _branch_state(entries, angles):
     """Twists (ω, v at the moving o′) of one branch and its platform motion."""
-    rot, trans = _IDENTITY, np.zeros(3)
+    rot, trans = _EYE3, np.zeros(3)
     current = []
     for (kind, direction, extra, pitch), angle in zip(entries, angles):
         d = rot @ direction
         if kind == "P":
             current.append((kind, d, None, 0.0))
-            own_r, own_t = _IDENTITY, angle * direction
+            own_r, own_t = _EYE3, angle * direction
         elif kind == "Pa":
             turned = _rodrigues(direction, angle) @ extra
             current.append((kind, d, rot @ turned, 0.0))
-            own_r, own_t = _IDENTITY, turned - extra
+            own_r, own_t = _EYE3, turned - extra
         else:
             p = rot @ extra + trans
             current.append((kind, d, p, pitch))
