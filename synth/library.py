@@ -71,7 +71,7 @@ _CHUNK = 400
 
 @dataclass(frozen=True)
 class Library:
-    records: dict          # key -> BranchRecord: every pattern the engine computed (or cached)
+    records: dict          # key -> BranchRecord: every pattern this selection read
     kept: tuple            # keys kept for synthesis, in enumeration order
     counts: dict
     disagreements: tuple = ()   # (key, engine numbers, predicted numbers), with check_rules
@@ -128,17 +128,17 @@ def _selection_path(options) -> str:
 
 
 def _load_selection(path, records_path):
-    """A cached selection and the records of its kept keys, or None."""
+    """A cached selection with the records it read, or None."""
     try:
         with open(path, encoding="utf-8") as handle:
             saved = json.load(handle)
-        kept, counts = tuple(saved["kept"]), dict(saved["counts"])
+        kept, counts, read = tuple(saved["kept"]), dict(saved["counts"]), saved["read"]
     except (OSError, ValueError, TypeError, KeyError):
         return None
-    records = _load_cache(records_path)
-    if records is None or any(k not in records for k in kept):
+    store = _load_cache(records_path)
+    if store is None or any(k not in store for k in read):
         return None
-    return Library(records, kept, counts)
+    return Library({k: store[k] for k in read}, kept, counts)
 
 
 def check_targets(targets) -> tuple:
@@ -218,14 +218,20 @@ def _predicted_numbers(keys):
     return [predict_key(k).numbers for k in keys]
 
 
-def _essential(key, records, weaker=None):
-    """No weaker pattern (``weaker``, else every one) has this record's numbers and text."""
+def _essential(key, records, weaker=None, store=None):
+    """No weaker pattern (``weaker``, else every one) has this record's numbers and text.
+
+    A weaker record not in ``records`` is read from ``store`` (the cache) or computed,
+    and added to both.
+    """
     record = records[key]
     for other_key in weaker_keys(key) if weaker is None else weaker:
         other = records.get(other_key)
         if other is None:
-            other = branch_record(other_key)
+            other = (store or {}).get(other_key) or branch_record(other_key)
             records[other_key] = other
+            if store is not None:
+                store[other_key] = other
         if other.dim and other.numbers == record.numbers and other.text == record.text:
             return False
     return True
@@ -260,41 +266,43 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
                                                        max_perpendicular=max_perpendicular,
                                                        joint_types=joint_types)]
     cached = (_load_cache(records_path) if cache else None) or {}
-    records = dict(cached)
+    store = dict(cached)        # every record known: the cache file's and the new ones
 
     def run(function, tasks, label):
         return run_tasks(function, tasks, jobs=jobs, backend=backend, scheduler=scheduler,
                          label=label, progress=progress)
 
     def compute(needed):
-        missing = [k for k in needed if k not in records]
+        missing = [k for k in needed if k not in store]
         for chunk in run(branch_records, chunked(missing, _CHUNK), "branches"):
-            records.update((r.key, r) for r in chunk)
+            store.update((r.key, r) for r in chunk)
+        return {k: store[k] for k in needed}
 
     if targets is None or check_rules:
-        library = _engine_library(keys, records, compute, run, targets, allow_redundant,
+        library = _engine_library(keys, store, compute, run, targets, allow_redundant,
                                   check_rules)
     else:
-        library = _rules_first_library(keys, records, compute, run, targets, allow_redundant)
-    if cache and len(records) > len(cached):
-        _save_cache(records_path, records)
+        library = _rules_first_library(keys, store, compute, run, targets, allow_redundant)
+    if cache and len(store) > len(cached):
+        _save_cache(records_path, store)
     if selection_path is not None:
         from gapoc.mechanism_file import write_atomically
 
         try:
-            write_atomically(selection_path, json.dumps({"kept": list(library.kept),
-                                                         "counts": library.counts}))
+            write_atomically(selection_path, json.dumps({
+                "kept": list(library.kept), "counts": library.counts,
+                "read": list(library.records)}))
         except OSError:
             pass
     return library
 
 
-def _select(candidates, records, allow_redundant, weaker_of):
+def _select(candidates, records, allow_redundant, weaker_of, store):
     """The kept keys among ``candidates`` and the counts of what was left out."""
     usable = [k for k in candidates if records[k].dim
               and (allow_redundant or not records[k].degenerate)
               and (records[k].persistent or records[k].conditional)]
-    kept = tuple(k for k in usable if _essential(k, records, weaker_of(k)))
+    kept = tuple(k for k in usable if _essential(k, records, weaker_of(k), store))
     return kept, {
         "not_persistent": sum(1 for k in candidates if not records[k].persistent
                               and not records[k].conditional),
@@ -303,18 +311,19 @@ def _select(candidates, records, allow_redundant, weaker_of):
         "kept": len(kept)}
 
 
-def _rules_first_library(keys, records, compute, run, targets, allow_redundant):
+def _rules_first_library(keys, store, compute, run, targets, allow_redundant):
     screened = [item for chunk in run(rule_screen, [(chunk, targets, allow_redundant)
                                                     for chunk in chunked(keys, _CHUNK)],
                                       "rules")
                 for item in chunk]
     ties = {k: t for k, (_, t) in zip(keys, screened) if t is not None}
     candidates = [k for k in keys if k in ties]
-    compute(list(dict.fromkeys(candidates + [w for k in candidates for w in ties[k]])))
+    records = compute(list(dict.fromkeys(candidates
+                                         + [w for k in candidates for w in ties[k]])))
     # the engine's numbers decide: a candidate the engine places elsewhere is dropped
     candidates = [k for k in candidates if can_take_part(records[k].numbers, records[k].freedom,
                                                          targets, allow_redundant)]
-    kept, counts = _select(candidates, records, allow_redundant, ties.get)
+    kept, counts = _select(candidates, records, allow_redundant, ties.get, store)
     sizes = [parse_key(k).size for k in keys]
     counts = {"enumerated": len(keys),
               "rank_degenerate": sum(1 for (numbers, _), size in zip(screened, sizes)
@@ -325,16 +334,16 @@ def _rules_first_library(keys, records, compute, run, targets, allow_redundant):
     return Library(records, kept, counts)
 
 
-def _engine_library(keys, records, compute, run, targets, allow_redundant, check_rules):
-    compute(keys)
+def _engine_library(keys, store, compute, run, targets, allow_redundant, check_rules):
+    records = compute(keys)
     candidates = keys if targets is None else [
         k for k in keys if can_take_part(records[k].numbers, records[k].freedom, targets,
                                          allow_redundant)]
     checked = list(keys)
     if check_rules:   # every weaker pattern too, in parallel, before the selection reads them
         checked = list(dict.fromkeys(keys + [w for k in candidates for w in weaker_keys(k)]))
-        compute(checked)
-    kept, counts = _select(candidates, records, allow_redundant, lambda key: None)
+        records = compute(checked)
+    kept, counts = _select(candidates, records, allow_redundant, lambda key: None, store)
     counts = {"enumerated": len(keys),
               "rank_degenerate": sum(1 for k in keys if records[k].degenerate),
               **({} if targets is None else {"ruled_out": len(keys) - len(candidates)}),
