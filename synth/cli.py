@@ -115,9 +115,9 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
         fail(error, FLAGS)
     if not quiet:
         click.echo(catalogue.summary())
+        page = "" if no_page else f", {out_dir}/index.html"
+        click.echo(f"wrote {out_dir}/catalogue.csv, {out_dir}/mechanisms/{page}")
     elif check_rules and catalogue.disagreements:
         from .api import rule_check_text
 
         click.echo(rule_check_text(catalogue.disagreements), err=True)
-        page = "" if no_page else f", {out_dir}/index.html"
-        click.echo(f"wrote {out_dir}/catalogue.csv, {out_dir}/mechanisms/{page}")
