@@ -61,7 +61,7 @@ from .parallel import chunked, run_tasks
 from .patterns import enumerate_patterns, parse_key, pattern_key
 
 __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory", "can_take_part",
-           "rule_screen", "check_targets"]
+           "can_reach", "rule_screen", "check_targets"]
 
 #: bump when a change alters any record
 LIBRARY_VERSION = 12
@@ -201,15 +201,41 @@ def rule_screen(task):
     from gapoc.rules.union import predict_key, predict_poc
 
     keys, targets, allow_redundant = task
+    predicted = {}
+
+    def numbers_of(key):          # weaker keys repeat across a chunk
+        if key not in predicted:
+            predicted[key] = predict_key(key).numbers
+        return predicted[key]
+
     out = []
     for key in keys:
         pattern = parse_key(key)
-        numbers = predict_poc(pattern).numbers
+        if not can_reach(pattern, targets):
+            out.append((None, None))
+            continue
+        numbers = predicted.get(key) or predict_poc(pattern).numbers
         if not can_take_part(numbers, pattern.size, targets, allow_redundant):
             out.append((numbers, None))
             continue
-        out.append((numbers, [w for w in weaker_keys(key) if predict_key(w).numbers == numbers]))
+        out.append((numbers, [w for w in weaker_keys(key) if numbers_of(w) == numbers]))
     return out
+
+
+def can_reach(pattern, targets) -> bool:
+    """Whether the pattern's joints alone leave room for some target (no rule applied yet).
+
+    Rule 1 bounds the rotations by the number of rotation classes (R, H), and
+    ``dim`` is at most the number of joints: a pattern below both bounds for
+    every target is never predicted.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> [can_reach(parse_key(k), [(1, 2)]) for k in ("P.R.R|0.1.2|||", "R.R.P|0.0.1|||")]
+    [True, False]
+    """
+    rotation_classes = len({c for kind, c in zip(pattern.kinds, pattern.classes)
+                            if kind in ("R", "H")})
+    return any(pattern.size >= a + b and min(3, rotation_classes) >= b for a, b in targets)
 
 
 def _predicted_numbers(keys):
@@ -244,8 +270,10 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
     """Enumerate patterns, let the rules choose, compute the engine's records, keep the useful.
 
     ``targets`` (``[(a, b), ...]``, the union of a run's targets): only what
-    can take part in one of them reaches the engine and the selection; None:
-    every pattern (the whole library).  ``check_rules``: the engine on
+    can take part in one of them reaches the engine and the selection (patterns
+    whose joints leave no room for any target, :func:`can_reach`, are not even
+    predicted; ``counts["ruled_out"]`` counts both); None: every pattern (the
+    whole library, ``counts["rank_degenerate"]`` among them).  ``check_rules``: the engine on
     every pattern, disagreements with the rules listed.
     """
     if isinstance(max_perpendicular, bool) or not isinstance(max_perpendicular, int) \
@@ -324,10 +352,7 @@ def _rules_first_library(keys, store, compute, run, targets, allow_redundant):
     candidates = [k for k in candidates if can_take_part(records[k].numbers, records[k].freedom,
                                                          targets, allow_redundant)]
     kept, counts = _select(candidates, records, allow_redundant, ties.get, store)
-    sizes = [parse_key(k).size for k in keys]
     counts = {"enumerated": len(keys),
-              "rank_degenerate": sum(1 for (numbers, _), size in zip(screened, sizes)
-                                     if numbers[0] < size),
               "ruled_out": len(keys) - len(ties),
               "engine_records": len(set(ties) | {w for t in ties.values() for w in t}),
               **counts}
@@ -345,8 +370,9 @@ def _engine_library(keys, store, compute, run, targets, allow_redundant, check_r
         records = compute(checked)
     kept, counts = _select(candidates, records, allow_redundant, lambda key: None, store)
     counts = {"enumerated": len(keys),
-              "rank_degenerate": sum(1 for k in keys if records[k].degenerate),
-              **({} if targets is None else {"ruled_out": len(keys) - len(candidates)}),
+              # with targets, as the rules-first path: what cannot take part, in one number
+              **({"rank_degenerate": sum(1 for k in keys if records[k].degenerate)}
+                 if targets is None else {"ruled_out": len(keys) - len(candidates)}),
               **({"engine_records": len(checked)} if check_rules else {}),
               **counts}
     disagreements = ()

@@ -50,10 +50,12 @@ def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
                                       targets))
     assert ruled.kept == expected and ruled.counts["kept"] == len(expected) > 0
     assert ruled.counts["enumerated"] == whole4.counts["enumerated"]
-    assert ruled.counts["rank_degenerate"] == whole4.counts["rank_degenerate"]
+    keys = [pattern_key(p) for p in enumerate_patterns(4, max_perpendicular=1)]
+    assert ruled.counts["ruled_out"] == sum(
+        1 for k in keys
+        if not can_take_part(whole4.records[k].numbers, whole4.records[k].freedom, targets))
     # the engine saw only what can take part and the weaker patterns they tie with, fewer
     # than the whole library needs: every pattern and the weaker patterns of the usable ones
-    keys = [pattern_key(p) for p in enumerate_patterns(4, max_perpendicular=1)]
     usable = [k for k in keys if whole4.records[k].dim and not whole4.records[k].degenerate
               and (whole4.records[k].persistent or whole4.records[k].conditional)]
     whole_engine = set(keys) | {w for k in usable for w in weaker_keys(k)}
