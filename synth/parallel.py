@@ -68,14 +68,14 @@ def run_tasks(function, tasks, *, jobs: int = 1, backend: str = "loky", schedule
 
 
 def _run_dask(function, tasks, scheduler, label, progress):
+    if not scheduler:       # the missing parameter first, whether or not dask is installed
+        raise GapocError("scheduler: the dask backend needs a scheduler address "
+                         "(e.g. tcp://127.0.0.1:8786)")
     try:
         from distributed import Client
     except ImportError:
         raise GapocError("the dask backend needs the 'distributed' package: "
                          "pip install 'gapoc[dask]'") from None
-    if not scheduler:
-        raise GapocError("scheduler: the dask backend needs a scheduler address "
-                         "(e.g. tcp://127.0.0.1:8786)")
     try:
         client = scheduler if hasattr(scheduler, "submit") else Client(scheduler, timeout=20)
     except (OSError, TimeoutError) as error:
