@@ -296,13 +296,16 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
     cached = (_load_cache(records_path) if cache else None) or {}
     store = dict(cached)        # every record known: the cache file's and the new ones
 
+    def chunk_size(count):        # at least four chunks a worker, so no worker waits long
+        return max(25, min(_CHUNK, count // (4 * jobs) + 1))
+
     def run(function, tasks, label):
         return run_tasks(function, tasks, jobs=jobs, backend=backend, scheduler=scheduler,
                          label=label, progress=progress)
 
     def compute(needed):
         missing = [k for k in needed if k not in store]
-        for chunk in run(branch_records, chunked(missing, _CHUNK), "branches"):
+        for chunk in run(branch_records, chunked(missing, chunk_size(len(missing))), "branches"):
             store.update((r.key, r) for r in chunk)
         return {k: store[k] for k in needed}
 
@@ -310,7 +313,8 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
         library = _engine_library(keys, store, compute, run, targets, allow_redundant,
                                   check_rules)
     else:
-        library = _rules_first_library(keys, store, compute, run, targets, allow_redundant)
+        library = _rules_first_library(keys, store, compute, run, targets, allow_redundant,
+                                       chunk_size(len(keys)))
     if cache and len(store) > len(cached):
         _save_cache(records_path, store)
     if selection_path is not None:
@@ -339,9 +343,9 @@ def _select(candidates, records, allow_redundant, weaker_of, store):
         "kept": len(kept)}
 
 
-def _rules_first_library(keys, store, compute, run, targets, allow_redundant):
+def _rules_first_library(keys, store, compute, run, targets, allow_redundant, size):
     screened = [item for chunk in run(rule_screen, [(chunk, targets, allow_redundant)
-                                                    for chunk in chunked(keys, _CHUNK)],
+                                                    for chunk in chunked(keys, size)],
                                       "rules")
                 for item in chunk]
     ties = {k: t for k, (_, t) in zip(keys, screened) if t is not None}
