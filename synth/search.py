@@ -43,7 +43,7 @@ from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
                        structure_notation)
 from .branches import generic_reference_point, instance_seed
-from .library import build_library
+from .library import build_library, cache_directory
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
                     mixed_assembly_words, mixed_leg_sets, mixed_structure)
 from .naming import known_name
@@ -51,6 +51,7 @@ from .normal_form import collapse_rows
 from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
+from .task_cache import TaskCache, cached_results
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
            "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
@@ -103,6 +104,7 @@ class SynthesisResult:
     counts: dict = field(default_factory=dict)
     mechanisms: dict = field(default_factory=dict)   # row id -> Mechanism
     seconds: dict = field(default_factory=dict)      # wall time of each stage
+    disagreements: tuple = ()    # (key, engine numbers, predicted numbers), with check_rules
 
 
 def mechanism_numbers(mechanism: Mechanism, span=Subspace.span) -> dict:
@@ -418,12 +420,16 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                allow_redundant: bool = False, allow_idle: bool = False, mixed: bool = False,
                jobs: int = 1, backend: str = "loky", scheduler=None, progress: bool = False,
                cache: bool = True, max_perpendicular: int = 1,
-               joint_types=("R", "P", "Pa")) -> SynthesisResult:
+               joint_types=("R", "P", "Pa"), check_rules: bool = False,
+               library=None) -> SynthesisResult:
     """Run the whole synthesis for one target (see the module docstring).
 
     With ``mixed``, also mechanisms whose legs have different POC sets: one
     representative mechanism per multiset of POC classes and minimal uniform
-    assembly (:mod:`gapoc.synth.mixed`).
+    assembly (:mod:`gapoc.synth.mixed`).  The branch library is built for
+    this target (rules first, :mod:`gapoc.synth.library`; the engine on
+    every pattern with ``check_rules``) unless ``library`` is given, built
+    with the same options for a set of targets that includes this one.
     """
     a, b = parse_target(target)
     if not 1 <= max_joints <= 6:
@@ -443,20 +449,29 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
         clock.append(time.perf_counter())
         return round(clock[-1] - clock[-2], 3)
 
-    library = build_library(max_joints, helical=helical, allow_redundant=allow_redundant,
-                            max_perpendicular=max_perpendicular, joint_types=tuple(joint_types),
-                            jobs=jobs, backend=backend,
-                            scheduler=scheduler, progress=progress, cache=cache)
+    if library is None:
+        library = build_library(max_joints, helical=helical, allow_redundant=allow_redundant,
+                                max_perpendicular=max_perpendicular,
+                                joint_types=tuple(joint_types), jobs=jobs, backend=backend,
+                                scheduler=scheduler, progress=progress, cache=cache,
+                                targets=[(a, b)], check_rules=check_rules)
     seconds = {"library": lap()}
     candidates = branch_candidates(library, a, b)
     tasks = [AssemblyTask(k, a, b, n, allow_idle, library.records[k].numbers)
              for k in candidates]
-    chunks = chunked(tasks, 16)
-    evaluated = run_tasks(_evaluate_chunk, chunks, jobs=jobs, backend=backend,
-                          scheduler=scheduler, label="assemblies", progress=progress)
-    accepted = [(key, option) for chunk in evaluated for key, options, _ in chunk
-                for option in options]
-    assemblies_tried = sum(count for chunk in evaluated for _, _, count in chunk)
+    store = TaskCache(cache_directory()) if cache else None
+
+    def chunked_runner(function, size, label):
+        def run(_, missing):
+            chunks = run_tasks(function, chunked(missing, size), jobs=jobs, backend=backend,
+                               scheduler=scheduler, label=label, progress=progress)
+            return [result for chunk in chunks for result in chunk]
+        return run
+
+    evaluated = cached_results(store, evaluate_assemblies, tasks,
+                               chunked_runner(_evaluate_chunk, 16, "assemblies"))
+    accepted = [(key, option) for key, options, _ in evaluated for option in options]
+    assemblies_tried = sum(count for _, _, count in evaluated)
     seconds["assemblies"] = lap()
     verify_tasks = [VerifyTask(key, option, a, b, n, allow_idle, library.records[key].numbers)
                     for key, option in accepted]
@@ -473,10 +488,13 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
                                            tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
-    results = run_tasks(_verify_chunk, chunked(verify_tasks, 4), jobs=jobs, backend=backend,
-                        scheduler=scheduler, label="verification", progress=progress)
+    results = cached_results(store, verify_candidate, verify_tasks,
+                             chunked_runner(_verify_chunk, 4, "verification"))
+    if store is not None:
+        store.save()
     seconds["verification"] = lap()
-    pairs = [pair for chunk in results for pair in chunk]
+    # copies: the rows are completed below, the cached results stay as computed
+    pairs = [(dict(row), mechanism) for row, mechanism in results]
     pairs.sort(key=lambda p: (p[0]["_freedom"], p[0]["structure"]))
     pairs, normal_counts = collapse_rows(pairs)     # one row per kinematic chain
     rows, rejected, mechanisms = [], [], {}
@@ -502,7 +520,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     counts.update(mixed_counts)
     counts.update(normal_counts)
     return SynthesisResult(name, out_rows[:len(rows)], out_rows[len(rows):], counts, mechanisms,
-                           seconds)
+                           seconds, library.disagreements)
 
 
 def _evaluate_chunk(tasks):
