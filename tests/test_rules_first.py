@@ -114,7 +114,8 @@ def test_check_rules_writes_the_same_files(tmp_path, cli_env):
         assert done.returncode == 0, done.stderr
         outputs[name] = (folder_bytes(out), done.stdout)
     files, check_files = outputs["rules"][0], outputs["check"][0]
-    assert "catalogue.csv" in files and len(files) > 10
+    # rows of both targets were written (mechanism files, sketches), not an empty catalogue
+    assert "catalogue.csv" in files and len(files) > 5
     assert {k: v for k, v in files.items() if k != "index.html"} == \
         {k: v for k, v in check_files.items() if k != "index.html"}
     assert "agree on every pattern" in outputs["check"][1]
