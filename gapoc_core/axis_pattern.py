@@ -7,8 +7,9 @@ Pa's axis is its pivot direction):
 * ``classes`` — a restricted growth string: axes with the same number are
   parallel, axes with different numbers are not;
 * ``perpendicular`` — pairs of classes whose directions are perpendicular;
-* ``concurrent`` — groups of consecutive R axes through one point (a U for
-  two, an S for three, a spherical chain when the group is the whole branch);
+* ``concurrent`` — groups of R axes through one point (consecutive: a U for
+  two, an S for three, a spherical chain when the group is the whole branch;
+  not consecutive: a ``concurrent`` clause, axes 1, 2, 4 of ``R-R-R-R``);
 * ``coaxial`` — an R followed by a P on one line (a C joint).
 
 It is the canonical form of a :class:`gapoc.structure.BranchPattern` (the

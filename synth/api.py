@@ -37,7 +37,7 @@ __all__ = ["synthesize", "Catalogue", "CatalogueRow", "SYNTHESIS_OPTIONS"]
 SYNTHESIS_OPTIONS = MappingProxyType({
     "branches": None, "max_joints": 5, "helical": False, "allow_redundant": False,
     "allow_idle": False, "mixed": False, "jobs": 1, "backend": "loky", "scheduler": None,
-    "progress": False, "cache": True, "max_perpendicular": 1,
+    "progress": False, "cache": True, "max_perpendicular": 4,
     "joint_types": ("R", "P", "Pa"),
 })
 

@@ -29,8 +29,11 @@ from gapoc.exact import cross, dot, is_zero, primitive, sub
 from gapoc.mechanism import Branch, Joint, branch_pairs
 from gapoc.motion import move_serial_exactly
 
+from .patterns import triples_with_common_normal, direction_order
+
 __all__ = ["build_branch", "relations_hold", "relations_after_motion",
-           "relations_after_float_motion", "random_direction"]
+           "relations_after_float_motion", "relations_broken_by_float_motion",
+           "random_direction"]
 
 _ATTEMPTS = 40
 
@@ -61,7 +64,9 @@ def _random_point(rng):
 
 
 def _assign_directions(pattern, rng, directions, normal_to):
-    classes = sorted(set(pattern.classes), key=lambda c: (c not in directions, c))
+    order = direction_order(max(pattern.classes) + 1, frozenset(pattern.perpendicular)) \
+        or tuple(range(max(pattern.classes) + 1))
+    classes = sorted(set(pattern.classes), key=lambda c: (c not in directions, order.index(c)))
     assigned = {}
     for c in classes:
         if c in directions:
@@ -142,7 +147,8 @@ def _positions_generic(pattern, branch) -> bool:
 
 
 def _no_accidental_directions(pattern, assigned):
-    """No unstated right angle between any two classes, no three coplanar classes.
+    """No unstated right angle between any two classes, no three coplanar classes
+    unless a stated right angle puts them in one plane (all three ⊥ one class).
 
     (Adjacent axes and parallels are checked by :func:`relations_hold`; this
     covers axes at a distance.  Assembly conditions can force such
@@ -153,11 +159,11 @@ def _no_accidental_directions(pattern, assigned):
         for b in classes[i + 1:]:
             if dot(assigned[a], assigned[b]) == 0 and (a, b) not in pattern.perpendicular:
                 return False
-    for i, a in enumerate(classes):
-        for j in range(i + 1, len(classes)):
-            for b2 in classes[j + 1:]:
-                if dot(cross(assigned[a], assigned[classes[j]]), assigned[b2]) == 0:
-                    return False
+    explained = triples_with_common_normal(max(classes) + 1, pattern.perpendicular)
+    for triple in combinations(classes, 3):
+        a, b, c = (assigned[i] for i in triple)
+        if dot(cross(a, b), c) == 0 and triple not in explained:
+            return False
     return True
 
 
@@ -263,7 +269,7 @@ def _check(pattern, lines, exact_only, skip=frozenset()):
                     parallel_ok = False
                 elif exact_only:
                     return None
-    for a, b in zip(range(n), range(1, n)):
+    for a, b in combinations(range(n), 2):
         ca, cb = pattern.classes[a], pattern.classes[b]
         if ca == cb or (a, b) in skip:
             continue
@@ -296,13 +302,14 @@ def _lines_of(branch, pairs=None):
 
 
 def _inside_s(branch):
-    """Adjacent axis pairs inside an S joint (its axes are fixed by convention)."""
-    inside, order = set(), 0
+    """Axis pairs with an axis of an S joint (its axes are fixed by convention, and the
+    axes of an S carry no other relation)."""
+    axes, order = set(), 0
     for joint in branch.joints:
         if joint.type == "S":
-            inside.update({(order, order + 1), (order + 1, order + 2)})
+            axes.update(range(order, order + 3))
         order += joint.freedom
-    return inside
+    return {(a, b) for a in range(order) for b in range(a + 1, order) if a in axes or b in axes}
 
 
 def relations_hold(pattern, branch: Branch, exact_only: bool = False, pairs=None):
@@ -337,6 +344,29 @@ def relations_after_float_motion(pattern, branch: Branch, seeds=(1, 2)) -> dict:
     unit vectors (points in units of the branch's size).  The tests
     cross-check it against the exact version.
     """
+    broken = relations_broken_by_float_motion(pattern, branch, seeds)
+    return {kind: not any(b[0] == kind for b in broken)
+            for kind in ("parallel", "perpendicular", "concurrent")}
+
+
+def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
+                                     locked=()) -> frozenset:
+    """The relations that the branch's own motion breaks, one by one.
+
+    ``("parallel", class)``, ``("perpendicular", (class, class))`` or
+    ``("concurrent", group index)``; judged as :func:`relations_after_float_motion`.
+    The axes in ``locked`` (pattern indices) stay still: joints that the PM
+    may hold inactive.
+
+    >>> import random
+    >>> from gapoc.axis_pattern import parse_key
+    >>> rrrr = parse_key("R.R.R.R|0.0.1.0|||")            # R∥R-R-R; 4∥1
+    >>> branch = build_branch(rrrr, random.Random(1))
+    >>> sorted(relations_broken_by_float_motion(rrrr, branch))
+    [('parallel', 0)]
+    >>> sorted(relations_broken_by_float_motion(rrrr, branch, locked=(2,)))
+    []
+    """
     import numpy as np
 
     from gapoc.floating import RANK_TOLERANCE
@@ -349,29 +379,29 @@ def relations_after_float_motion(pattern, branch: Branch, seeds=(1, 2)) -> dict:
     members = {}
     for i, c in enumerate(pattern.classes):
         members.setdefault(c, []).append(i)
-    survived = {"parallel": True, "perpendicular": True, "concurrent": True}
+    broken = set()
     for seed in seeds:
         rng = np.random.default_rng(seed)
         angles = rng.uniform(0.3, 1.2, len(pairs)) * rng.choice((-1, 1), len(pairs))
+        angles[list(locked)] = 0.0
         current = pose_twists(FloatPose(home.home, (angles,), home.scale))[0][1]
         directions = np.array([d for _, d, _, _ in current])
         directions /= np.linalg.norm(directions, axis=1)[:, None]
-        for axes in members.values():
+        for c, axes in members.items():
             if len(axes) > 1:
                 crossed = np.cross(directions[axes[1:]], directions[axes[0]])
                 if np.max(np.abs(crossed)) > RANK_TOLERANCE:
-                    survived["parallel"] = False
-        for i in range(pattern.size - 1):
-            pair = tuple(sorted((pattern.classes[i], pattern.classes[i + 1])))
-            if pair in pattern.perpendicular and \
-                    abs(directions[i] @ directions[i + 1]) > RANK_TOLERANCE:
-                survived["perpendicular"] = False
-        for group in pattern.concurrent:
+                    broken.add(("parallel", c))
+        for a, b in sorted(pattern.perpendicular):
+            products = directions[members[a]] @ directions[members[b]].T
+            if np.max(np.abs(products)) > RANK_TOLERANCE:
+                broken.add(("perpendicular", (a, b)))
+        for index, group in enumerate(pattern.concurrent):
             p1, p2 = current[group[0]][2], current[group[1]][2]
             s1, s2 = directions[group[0]], directions[group[1]]
             n = np.cross(s1, s2)
             centre = p1 + (np.cross(p2 - p1, s2) @ n) / (n @ n) * s1
             offsets = centre - np.array([current[a][2] for a in group])
             if np.max(np.abs(np.cross(offsets, directions[list(group)]))) > RANK_TOLERANCE:
-                survived["concurrent"] = False
-    return survived
+                broken.add(("concurrent", index))
+    return frozenset(broken)

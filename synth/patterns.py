@@ -21,7 +21,8 @@ True
 from __future__ import annotations
 
 from collections.abc import Iterator
-from itertools import combinations, product
+from functools import lru_cache
+from itertools import combinations, permutations, product
 
 import networkx as nx
 
@@ -40,6 +41,8 @@ __all__ = [
     "freedom",
     "axis_numbers",
     "PRISMATIC",
+    "direction_order",
+    "triples_with_common_normal",
 ]
 
 
@@ -110,38 +113,122 @@ def _valid_classes(kinds, classes) -> bool:
     return True
 
 
-def _adjacent_class_pairs(kinds, classes):
-    """Class pairs that may be declared perpendicular.
+def _class_pairs(kinds, classes):
+    """Class pairs that may be declared perpendicular: any two different classes.
 
-    Only a prismatic direction (P, or a Pa pivot) against a rotation axis,
-    met at adjacent joints: between two rotations or two translations a
-    right angle never changes a rank, so such relations are left out.
+    P–R, R–R, P–P, Pa–R..., adjacent or not: a right angle between two
+    rotations or two translations changes no rank of the leg alone, but it
+    can decide the PM's (the planar legs of 2T1R, a P ⊥ R3 of P-R-R-R); the
+    essential-relation filter of :mod:`gapoc.synth.library` judges them.
+
+    >>> _class_pairs(("P", "R", "P"), (0, 1, 2))
+    [(0, 1), (0, 2), (1, 2)]
     """
-    prismatic = {c for k, c in zip(kinds, classes) if k in PRISMATIC}
-    rotational = {c for k, c in zip(kinds, classes) if k not in PRISMATIC}
-    pairs = set()
-    for a, b in zip(classes, classes[1:]):
-        if a != b and ((a in prismatic and b in rotational) or
-                       (b in prismatic and a in rotational)):
-            pairs.add(tuple(sorted((a, b))))
-    return sorted(pairs)
+    return list(combinations(sorted(set(classes)), 2))
+
+
+def triples_with_common_normal(n_classes, perpendicular):
+    """Class triples that stated right angles put in one plane (all three ⊥ one class).
+
+    >>> sorted(triples_with_common_normal(4, {(0, 3), (1, 3), (2, 3)}))
+    [(0, 1, 2)]
+    """
+    out = set()
+    for x in range(n_classes):
+        partners = sorted({b if a == x else a for a, b in perpendicular if x in (a, b)})
+        out.update(combinations(partners, 3))
+    return out
+
+
+def _try_directions(n_classes, perpendicular, order, rng):
+    """Integer directions in ``order`` honouring ``perpendicular``, or None."""
+    from .instances import random_direction  # patterns is imported by instances' users
+
+    assigned = {}
+    for c in order:
+        normals = [assigned[b if a == c else a] for a, b in perpendicular
+                   if c in (a, b) and (b if a == c else a) in assigned]
+        d = random_direction(rng, normals)
+        if d is None:
+            return None
+        assigned[c] = d
+    return assigned
+
+
+def _exactly_stated(n_classes, perpendicular, assigned) -> bool:
+    """No two classes parallel, no unstated right angle, no unexplained coplanar triple."""
+    from gapoc.exact import cross, dot, is_zero
+
+    classes = range(n_classes)
+    for a, b in combinations(classes, 2):
+        if is_zero(cross(assigned[a], assigned[b])):
+            return False
+        if (dot(assigned[a], assigned[b]) == 0) != ((a, b) in perpendicular):
+            return False
+    explained = triples_with_common_normal(n_classes, perpendicular)
+    for triple in combinations(classes, 3):
+        a, b, c = (assigned[i] for i in triple)
+        if dot(cross(a, b), c) == 0 and triple not in explained:
+            return False
+    return True
+
+
+@lru_cache(maxsize=None)
+def direction_order(n_classes: int, perpendicular: frozenset) -> tuple | None:
+    """An order of the classes in which drawing each direction ⊥ its drawn partners
+    gives exactly the stated right angles, or None when the set forces another relation.
+
+    A class ⊥ two others is fixed (their cross product); two classes ⊥ the
+    same two others would be parallel, so such a set is not a pattern of its
+    own.  The order is the one the instance builder draws in.
+
+    >>> direction_order(3, frozenset({(0, 1), (0, 2), (1, 2)}))  # an orthogonal frame
+    (0, 1, 2)
+    >>> direction_order(4, frozenset({(0, 2), (0, 3), (1, 2), (1, 3)})) is None  # 0 ∥ 1
+    True
+    >>> direction_order(4, frozenset({(0, 3), (1, 3), (2, 3)}))  # 3 first: 0, 1, 2 coplanar
+    (3, 0, 1, 2)
+    """
+    import random
+
+    perpendicular = frozenset(tuple(sorted(p)) for p in perpendicular)
+    degree = {c: sum(c in p for p in perpendicular) for c in range(n_classes)}
+    for order in sorted(permutations(range(n_classes)),
+                        key=lambda o: (o != tuple(range(n_classes)), -degree[o[0]], o)):
+        for seed in range(4):
+            assigned = _try_directions(n_classes, perpendicular, order,
+                                       random.Random(1000 * seed + n_classes))
+            if assigned is not None and _exactly_stated(n_classes, perpendicular, assigned):
+                return order
+    return None
 
 
 def _concurrency_options(kinds, classes):
-    """Sets of non-overlapping concurrent groups of consecutive R axes."""
+    """Concurrent groups of R axes of distinct classes.
+
+    Groups of two or three consecutive R axes (U, S), up to two of them apart
+    from each other; or one group of two or three R axes that are not
+    consecutive (axes 1, 2, 4 of a spherical leg whose third joint is off the
+    centre, ``R-R-R-R; meet(1,2), meet(1,4), meet(2,4)``).
+    """
     n = len(kinds)
-    candidates = []
+    candidates, scattered = [], []
+    rotations = [i for i in range(n) if kinds[i] == "R"]
     for length in (2, 3):
-        for start in range(n - length + 1):
-            axes = tuple(range(start, start + length))
-            if all(kinds[i] == "R" for i in axes) and len({classes[i] for i in axes}) == length:
+        for axes in combinations(rotations, length):
+            if len({classes[i] for i in axes}) != length:
+                continue
+            if axes[-1] - axes[0] == length - 1:
                 candidates.append(axes)
+            else:
+                scattered.append(axes)
     options = [()]
     for group in candidates:
         options.append((group,))
     for g1, g2 in combinations(candidates, 2):
         if not set(g1) & set(g2) and g1[-1] + 1 < g2[0]:
             options.append((g1, g2))
+    options.extend((group,) for group in scattered)
     return options
 
 
@@ -158,15 +245,22 @@ def _s_groups_free(classes, perpendicular, concurrent) -> bool:
 
 
 def enumerate_patterns(max_joints: int = 5, helical: bool = False, min_joints: int = 1,
-                       max_perpendicular: int = 2,
+                       max_perpendicular: int = 4,
                        joint_types=("R", "P", "Pa")) -> Iterator[AxisPattern]:
     """Yield every canonical branch pattern of the vocabulary, each once.
 
     Joints ``joint_types`` (R, P, Pa by default; H added when ``helical``);
-    at most ``max_perpendicular``
-    perpendicular class pairs; at most two concurrent groups.  Patterns that
-    are rank-degenerate by counting alone (two parallel P, four parallel R)
-    are not produced.
+    at most ``max_perpendicular`` perpendicular class pairs, between any two
+    classes, that force no other relation (:func:`direction_order`); at most
+    two concurrent groups of consecutive R axes, or one group that is not
+    consecutive (:func:`_concurrency_options`).  Patterns that are
+    rank-degenerate by counting alone (two parallel P, four parallel R) are
+    not produced.
+
+    >>> sum(1 for _ in enumerate_patterns(3))
+    537
+    >>> sum(1 for _ in enumerate_patterns(4, max_perpendicular=1))
+    5196
     """
     alphabet = tuple(joint_types) + (("H",) if helical and "H" not in joint_types else ())
     for n in range(min_joints, max_joints + 1):
@@ -176,12 +270,15 @@ def enumerate_patterns(max_joints: int = 5, helical: bool = False, min_joints: i
             for classes in restricted_growth_strings(n):
                 if not _valid_classes(kinds, classes):
                     continue
-                adjacent = _adjacent_class_pairs(kinds, classes)
+                pairs = _class_pairs(kinds, classes)
+                n_classes = max(classes) + 1
                 coaxial_candidates = [(i, i + 1) for i in range(n - 1)
                                       if kinds[i] == "R" and kinds[i + 1] == "P"
                                       and classes[i] == classes[i + 1]]
-                for count in range(0, min(max_perpendicular, len(adjacent)) + 1):
-                    for perp in combinations(adjacent, count):
+                for count in range(0, min(max_perpendicular, len(pairs)) + 1):
+                    for perp in combinations(pairs, count):
+                        if count > 1 and direction_order(n_classes, frozenset(perp)) is None:
+                            continue  # the set forces another relation
                         for conc in _concurrency_options(kinds, classes):
                             if not _s_groups_free(classes, perp, conc):
                                 continue

@@ -366,7 +366,7 @@ def branch_candidates(library, a: int, b: int) -> list[str]:
 def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = False,
                allow_redundant: bool = False, allow_idle: bool = False, mixed: bool = False,
                jobs: int = 1, backend: str = "loky", scheduler=None, progress: bool = False,
-               cache: bool = True, max_perpendicular: int = 1,
+               cache: bool = True, max_perpendicular: int = 4,
                joint_types=("R", "P", "Pa")) -> SynthesisResult:
     """Run the whole synthesis for one target (see the module docstring).
 
