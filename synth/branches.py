@@ -25,12 +25,12 @@ from gapoc.exact import cross, integer_rank, is_zero, sub
 from gapoc.integer_linalg import integer_row
 from gapoc.mechanism import branch_pairs, twist
 
-from .instances import build_branch, relations_after_float_motion
-from .patterns import PRISMATIC, parse_key
+from .instances import build_branch, relations_broken_by_float_motion
+from .patterns import parse_key
 
 __all__ = ["BranchRecord", "branch_record", "branch_records", "instance_seed", "branch_numbers",
            "branch_poc_text",
-           "generic_reference_point", "weaker_keys"]
+           "generic_reference_point", "weaker_keys", "fixed_sides"]
 
 
 @dataclass(frozen=True)
@@ -109,29 +109,74 @@ def branch_poc_text(branch) -> str:
     return read_poc(Subspace.span([twist(p, o) for p in pairs], 6), names).text
 
 
-def _sides(pattern):
-    """Axes on the base side (before the first P/Pa) and the platform side (after the last)."""
-    prismatic = [i for i, k in enumerate(pattern.kinds) if k in PRISMATIC]
-    if not prismatic:
-        return set(), set()
-    return set(range(prismatic[0])), set(range(prismatic[-1] + 1, pattern.size))
+def fixed_sides(pattern, locked=()):
+    """Axes whose direction stays fixed to the base, and those fixed to the platform.
+
+    Only rotations turn directions (a P or a Pa translates its link): axis i
+    keeps its direction relative to the base iff every R/H before it is
+    parallel to it, relative to the platform iff every R/H after it is.
+    Joints in ``locked`` (held still by the PM) turn nothing.
+
+    >>> fixed_sides(parse_key("R.R.R.R|0.0.1.0|||"))     # R∥R-R-R; 4∥1
+    ({0, 1}, {3})
+    >>> fixed_sides(parse_key("P.R.P|0.1.2|||"))
+    ({0, 1}, {1, 2})
+    >>> fixed_sides(parse_key("P.R.P|0.1.2|||"), locked=(1,))
+    ({0, 1, 2}, {0, 1, 2})
+    """
+    def fixed(i, others):
+        return all(pattern.classes[j] == pattern.classes[i] for j in others
+                   if pattern.kinds[j] in ("R", "H") and j not in locked)
+
+    n = pattern.size
+    return ({i for i in range(n) if fixed(i, range(i))},
+            {i for i in range(n) if fixed(i, range(i + 1, n))})
 
 
-def _conditional_ok(pattern):
-    """Non-persistent parallel relations may only tie a base-side to a platform-side axis."""
-    base, platform = _sides(pattern)
+def _conditional_ok(pattern, broken, locked=()) -> bool:
+    """Relations the leg's motion breaks may only tie base-fixed to platform-fixed axes.
+
+    Every axis of a broken parallel class or right angle must keep its
+    direction relative to the base or to the platform (:func:`fixed_sides`,
+    with the ``locked`` joints still): the platform's motion can then keep
+    the relation, which the full-cycle verification of the PM decides.  A
+    broken concurrency is never kept.
+
+    >>> rrrr = parse_key("R.R.R.R|0.0.1.0|||")
+    >>> _conditional_ok(rrrr, {("parallel", 0)})
+    True
+    >>> _conditional_ok(parse_key("R.R.R.R|0.1.0.2|||"), {("parallel", 0)})   # axis 3 turns
+    False
+    """
+    base, platform = fixed_sides(pattern, locked)
     members = {}
     for i, c in enumerate(pattern.classes):
         members.setdefault(c, []).append(i)
-    for axes in members.values():
-        if len(axes) < 2:
-            continue
-        inner = [i for i in axes if i not in base and i not in platform]
-        if inner:
+    for kind, what in broken:
+        if kind == "concurrent":
             return False
-        if not (set(axes) & base and set(axes) & platform):
+        axes = members[what] if kind == "parallel" else members[what[0]] + members[what[1]]
+        if any(i not in base and i not in platform for i in axes):
             return False
     return True
+
+
+def _conditional(pattern, branch, broken) -> bool:
+    """Whether the platform's motion can keep the relations the leg's motion breaks.
+
+    Decided by which links rotate (:func:`_conditional_ok`), with every
+    joint moving or with one joint held still: a joint that the PM's motion
+    never moves (an inactive joint: the third joint of ``R-R-R-R; meet(1,2),
+    meet(1,4), meet(2,4)``, whose fourth axis meets the centre only while the
+    third stays still).
+    """
+    if _conditional_ok(pattern, broken):
+        return True
+    for j in range(pattern.size):
+        still = relations_broken_by_float_motion(pattern, branch, locked=(j,))
+        if _conditional_ok(pattern, still, locked=(j,)):
+            return True
+    return False
 
 
 def branch_record(key: str) -> BranchRecord:
@@ -153,11 +198,9 @@ def branch_record(key: str) -> BranchRecord:
     numbers, branch = best
     persistent, conditional = True, False
     if numbers[0] == pattern.size:
-        survived = relations_after_float_motion(pattern, branch)
-        persistent = all(survived.values())
-        if not persistent:
-            conditional = survived["perpendicular"] and survived["concurrent"] \
-                and _conditional_ok(pattern)
+        broken = relations_broken_by_float_motion(pattern, branch)
+        persistent = not broken
+        conditional = not persistent and _conditional(pattern, branch, broken)
     text = branch_poc_text(branch) if (persistent or conditional) and \
         numbers[0] == pattern.size else ""
     return BranchRecord(key, pattern.size, *numbers, persistent, conditional, text)

@@ -16,7 +16,7 @@ Examples
 --------
 >>> lib = build_library(3, jobs=1, cache=False)
 >>> lib.counts["enumerated"], lib.counts["kept"] > 0
-(267, True)
+(537, True)
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from .patterns import enumerate_patterns, pattern_key
 __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory"]
 
 #: bump when a change alters any record
-LIBRARY_VERSION = 12
+LIBRARY_VERSION = 13
 
 _CHUNK = 400
 
@@ -75,7 +75,17 @@ def _save_cache(path, records):
 
 
 def _essential(key, records):
+    """Whether dropping any one relation changes the leg's POC.
+
+    A conditional record (relations that only the PM's motion keeps) is
+    kept whole: its leg's POC at a generic pose cannot show what those
+    relations do while the leg moves as the PM lets it (``P-P-U`` with P2 ⊥
+    both U axes has the POC of P2 ⊥ one of them), so the PM's full-cycle
+    verification judges it.
+    """
     record = records[key]
+    if record.conditional:
+        return True
     for weaker in weaker_keys(key):
         other = records.get(weaker)
         if other is None:
@@ -87,7 +97,7 @@ def _essential(key, records):
 
 
 def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant: bool = False,
-                  max_perpendicular: int = 1, joint_types=("R", "P", "Pa"), jobs: int = 1,
+                  max_perpendicular: int = 4, joint_types=("R", "P", "Pa"), jobs: int = 1,
                   backend: str = "loky", scheduler=None, progress: bool = False,
                   cache: bool = True) -> Library:
     """Enumerate patterns, compute their records (cached), and keep the useful ones."""
