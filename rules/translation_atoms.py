@@ -281,6 +281,8 @@ def dependent_direction_atoms(pattern) -> tuple:
     (('space',),)
     >>> dependent_direction_atoms(parse_key("R.R.R.R|0.1.2.3||1-2-3|"))[0]
     ((('plane', 0),), 'rule 10: R1 against the S → t¹(⊥R1)')
+    >>> dependent_direction_atoms(parse_key("R.P.R.R|0.1.2.3|0-1,1-2,1-3|2-3|"))[0][0]
+    (('plane', 0),)
     """
     classes = rotation_classes(pattern)
     extra = len(classes) - direction_rank(pattern, classes)
@@ -293,16 +295,20 @@ def dependent_direction_atoms(pattern) -> tuple:
     order = sorted(groups, key=lambda p: (-len(groups[p]), p[0] != "centre", p[1]))
     base, others = order[0], order[1:]
     out = []
-    if len(groups[base]) >= 3:
+    lone_against_u = len(groups[base]) == 2 and len(others) == 1 and len(groups[others[0]]) == 1
+    if len(groups[base]) >= 3 or lone_against_u:
+        # every axis but one through one centre: Σ aᵢ pᵢ × sᵢ = a (p − O) × s ⊥ the lone s
         for point in others:
             members = groups[point]
             if len(members) == 1:
                 (c, kind), = members
                 name = class_label(pattern, c)
+                what = "the S" if len(groups[base]) >= 3 else "the U, coplanar directions"
                 if kind == "H":
-                    out.append(((_SPACE,), f"rule 10: {name} (pitch) against the S → t¹"))
+                    out.append(((_SPACE,), f"rule 10: {name} (pitch) against {what} → t¹"))
                 else:
-                    out.append(((("plane", c),), f"rule 10: {name} against the S → t¹(⊥{name})"))
+                    out.append(((("plane", c),),
+                                f"rule 10: {name} against {what} → t¹(⊥{name})"))
             else:
                 key = ("centres",) + tuple(sorted((base[1], point[1])))
                 out.append(((("plane", key),) * 2, "rule 10: a U against the S → t²(⊥O1O2)"))

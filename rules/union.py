@@ -48,7 +48,9 @@ rule 10 (nonlinear: dependent rotation directions)
     each dependency Σ aᵢ sᵢ = 0 turns the derived translations of the
     groups into one independent translation Σ aᵢ pᵢ × sᵢ.  Its direction:
     generic when at least two groups off the base group take part; ⊥ the
-    lone axis when the base group is an S ({-S-R-}); ⊥ the common direction
+    lone axis when the base group is an S ({-S-R-}) or a U whose axes are
+    coplanar with the lone one (R⊥P-U with P ⊥ all three: every axis but
+    one through one centre, ``a (p − O) × s``); ⊥ the common direction
     of the two U planes for {-U-U-} (one translation); the whole plane
     ⊥ O1O2 for {-S-U-}.
     The translation span (rules 3 and 10 together) is then fixed by the

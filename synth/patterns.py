@@ -195,11 +195,11 @@ def direction_order(n_classes: int, perpendicular: frozenset) -> tuple | None:
     degree = {c: sum(c in p for p in perpendicular) for c in range(n_classes)}
     for order in sorted(permutations(range(n_classes)),
                         key=lambda o: (o != tuple(range(n_classes)), -degree[o[0]], o)):
-        for seed in range(4):
-            assigned = _try_directions(n_classes, perpendicular, order,
-                                       random.Random(1000 * seed + n_classes))
-            if assigned is not None and _exactly_stated(n_classes, perpendicular, assigned):
-                return order
+        # generic: the order works for every seed (one draw can be coplanar by accident)
+        draws = [_try_directions(n_classes, perpendicular, order,
+                                 random.Random(1000 * seed + n_classes)) for seed in range(3)]
+        if all(d is not None and _exactly_stated(n_classes, perpendicular, d) for d in draws):
+            return order
     return None
 
 
