@@ -26,7 +26,7 @@ from gapoc.synth.library import build_library
 from gapoc.synth.patterns import enumerate_patterns, pattern_key
 
 
-def compare(max_joints, helical=False, max_perpendicular=1, joint_types=("R", "P", "Pa"),
+def compare(max_joints, helical=False, max_perpendicular=4, joint_types=("R", "P", "Pa"),
             jobs=1):
     """``(number of patterns, [(key, engine numbers, predicted numbers)], seconds)``."""
     start = time.perf_counter()
@@ -47,7 +47,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--max-joints", type=int, default=5, choices=range(1, 7))
     parser.add_argument("--with-helical", action="store_true")
-    parser.add_argument("--max-perpendicular", type=int, default=1)
+    parser.add_argument("--max-perpendicular", type=int, default=4)
     parser.add_argument("--joints", default="R,P,Pa", help="comma-separated joint types")
     parser.add_argument("--jobs", type=int, default=1)
     args = parser.parse_args(argv)

@@ -3,12 +3,13 @@
 The rules predict a branch's POC numbers from its pattern alone; the engine
 (:func:`gapoc.synth.branches.branch_record`) computes exact ranks at generic
 integer instances.  Two independent ways to the same numbers, compared on
-every branch the synthesiser enumerates by default (``--max-joints 5``,
-joints R, P, Pa: the library's records, shared with the synthesis tests
-through the session cache), every pattern with up to four joints (any
-number of right angles), every helical pattern with up to four joints
-(``--with-helical``) and a sample with six joints; then the SOC units of
-YANG.md, the laws the rules must obey, and the input checks.
+every default pattern with up to four joints (right angles between any two
+classes, up to four; the library's records, shared with the synthesis tests
+through the session cache), a sample of the default five-joint enumeration
+(all of it, 437 527 patterns, in the ``slow`` run), every helical pattern
+with up to four joints (``--with-helical``) and a sample with six joints;
+then the SOC units of YANG.md, the laws the rules must obey, and the input
+checks.
 
 ``python bench/check_union_rules.py`` runs the same comparison on any
 enumeration (helical five-joint, six joints) outside the test suite.
@@ -75,19 +76,34 @@ def _report(bad):
 # rules against the engine
 
 
-def test_every_pattern_up_to_four_joints_agrees_with_the_engine():
+def test_every_pattern_up_to_four_joints_agrees_with_the_engine(synth_cache):
+    """Every default pattern up to four joints: right angles between any two classes
+    (up to four), concurrent groups that need not be consecutive."""
     keys = four_joint_keys()
-    assert len(keys) > 3000
+    assert len(keys) == 13549
+    assert sum(1 for k in keys if len(parse_key(k).perpendicular) >= 3) > 4000
+    library = build_library(4, jobs=2)
+    bad = _disagreements(keys, library.records)
+    assert not bad, _report(bad)
+
+
+def test_default_five_joint_sample_agrees_with_the_engine():
+    """Every 97th five-joint pattern of the default enumeration (about 4 500 of 437 527;
+    the whole of it is ``bench/check_union_rules.py --max-perpendicular 4``)."""
+    keys = [pattern_key(p) for p in enumerate_patterns(5, min_joints=5)][::97]
+    assert len(keys) > 4400
+    assert sum(1 for k in keys if len(parse_key(k).perpendicular) >= 2) > 3000
     bad = _disagreements(keys)
     assert not bad, _report(bad)
 
 
+@pytest.mark.slow
 def test_every_enumerated_branch_agrees_with_the_engine(synth_cache):
-    """The synthesiser's default enumeration, every pattern (issue item 2)."""
+    """The synthesiser's default enumeration, every pattern (437 527 at five joints,
+    about 45 CPU minutes cold)."""
     library = build_library(5, jobs=2)
-    keys = [pattern_key(p) for p in enumerate_patterns(5, max_perpendicular=1)]
-    assert len(keys) > 30000 and set(keys) <= set(library.records)
-    assert sum(1 for k in keys if len(parse_key(k).kinds) == 5) > 25000
+    keys = [pattern_key(p) for p in enumerate_patterns(5)]
+    assert len(keys) > 400000 and set(keys) <= set(library.records)
     bad = _disagreements(keys, library.records)
     assert not bad, _report(bad)
 
