@@ -30,7 +30,7 @@ from .patterns import parse_key
 
 __all__ = ["BranchRecord", "branch_record", "branch_records", "instance_seed", "branch_numbers",
            "branch_poc_text",
-           "generic_reference_point", "weaker_keys", "fixed_sides"]
+           "generic_reference_point", "weaker_keys", "weaker_relations", "fixed_sides"]
 
 
 @dataclass(frozen=True)
@@ -221,10 +221,24 @@ def weaker_keys(key: str) -> list[str]:
     coaxiality (a C), and the concurrent axes of a U or an S (the S of a
     3-RPS leg changes nothing in the leg's own POC, everything in the PM's).
     """
+    return sorted(weaker_relations(key))
+
+
+def weaker_relations(key: str) -> dict:
+    """:func:`weaker_keys` with the classes (of ``key``) of the relation each one drops.
+
+    >>> weaker_relations("P.R.P|0.1.2|0-1,1-2||")
+    {'P.R.P|0.1.2|0-1||': frozenset({1, 2}), 'P.R.P|0.1.2|1-2||': frozenset({0, 1})}
+    """
     from .patterns import canonical, pattern_key
 
     pattern = parse_key(key)
-    out = set()
+    out = {}
+
+    def add(weaker, dropped):
+        name = pattern_key(weaker)
+        out[name] = out.get(name, frozenset()) | frozenset(dropped)
+
     classes = list(pattern.classes)
     members = {}
     for i, c in enumerate(classes):
@@ -245,14 +259,15 @@ def weaker_keys(key: str) -> list[str]:
             split = classes.copy()
             split[axis] = fresh
             coax = [p for p in pattern.coaxial if axis not in p]
-            out.add(canonical(pattern.kinds, split, pattern.perpendicular, pattern.concurrent,
-                              coax))
+            add(canonical(pattern.kinds, split, pattern.perpendicular, pattern.concurrent, coax),
+                {c})
     for pair in pattern.perpendicular:
-        out.add(canonical(pattern.kinds, classes, pattern.perpendicular - {pair},
-                          pattern.concurrent, pattern.coaxial))
+        add(canonical(pattern.kinds, classes, pattern.perpendicular - {pair},
+                      pattern.concurrent, pattern.coaxial), pair)
     for group in pattern.concurrent:
         if len(group) < pattern.size:
             continue  # a U or an S: what it does shows only in the assembly (3-RPS)
-        out.add(canonical(pattern.kinds, classes, pattern.perpendicular,
-                          [g for g in pattern.concurrent if g != group], pattern.coaxial))
-    return sorted(pattern_key(p) for p in out)
+        add(canonical(pattern.kinds, classes, pattern.perpendicular,
+                      [g for g in pattern.concurrent if g != group], pattern.coaxial),
+            {classes[i] for i in group})
+    return dict(sorted(out.items()))

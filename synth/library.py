@@ -10,7 +10,9 @@ redundancy is allowed), its relations persist (or are conditional, see
 one of them changes the POC, its numbers or its qualifiers (``R⊥P-S`` ties
 the translations to the R axis, ``R-P-S`` does not).  P ∥ R, coaxiality
 (C) and the concurrency of a U or an S are kept as the literature's design
-choices (see :func:`gapoc.synth.branches.weaker_keys`).
+choices (see :func:`gapoc.synth.branches.weaker_keys`); so are, in a
+conditional pattern, the right angles that shape a concurrent group's frame
+(:func:`judged_in_the_pm`).
 
 Examples
 --------
@@ -25,9 +27,9 @@ import json
 import os
 from dataclasses import asdict, dataclass
 
-from .branches import BranchRecord, branch_record, branch_records, weaker_keys
+from .branches import BranchRecord, branch_record, branch_records, weaker_relations
 from .parallel import chunked, run_tasks
-from .patterns import enumerate_patterns, pattern_key
+from .patterns import enumerate_patterns, parse_key, pattern_key
 
 __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory"]
 
@@ -74,19 +76,46 @@ def _save_cache(path, records):
         pass  # a cache that cannot be written only costs time
 
 
+def judged_in_the_pm(pattern, dropped) -> bool:
+    """Whether a right angle of a conditional pattern shapes a concurrent group's frame.
+
+    The right angles among a group's axes, and those of a class ⊥ every
+    axis of a group (the normal of a U's plane) to anything, matter while
+    the leg moves as the PM lets it (both U axes turning), which the leg's
+    POC at a generic pose cannot show: ``P-P-U`` with P2 ⊥ both U axes has
+    the POC of P2 ⊥ the second alone.  The PM's verification judges them.
+
+    >>> from gapoc.axis_pattern import parse_key
+    >>> judged_in_the_pm(parse_key("P.P.R.R|0.1.2.3|1-2,1-3|2-3|"), {1, 2})
+    True
+    >>> judged_in_the_pm(parse_key("P.P.R.R|0.1.2.3|0-2,1-3|2-3|"), {0, 2})
+    False
+    """
+    if len(dropped) != 2 or tuple(sorted(dropped)) not in pattern.perpendicular:
+        return False
+    for group in pattern.concurrent:
+        axes = {pattern.classes[i] for i in group}
+        if set(dropped) <= axes:
+            return True
+        normals = {x for x in set(pattern.classes) - axes
+                   if all(tuple(sorted((x, c))) in pattern.perpendicular for c in axes)}
+        if set(dropped) & normals:
+            return True
+    return False
+
+
 def _essential(key, records):
     """Whether dropping any one relation changes the leg's POC.
 
-    A conditional record (relations that only the PM's motion keeps) is
-    kept whole: its leg's POC at a generic pose cannot show what those
-    relations do while the leg moves as the PM lets it (``P-P-U`` with P2 ⊥
-    both U axes has the POC of P2 ⊥ one of them), so the PM's full-cycle
-    verification judges it.
+    A conditional record (relations that only the PM's motion keeps) keeps
+    the right angles that shape a concurrent group's frame
+    (:func:`judged_in_the_pm`) whatever the leg's POC says.
     """
     record = records[key]
-    if record.conditional:
-        return True
-    for weaker in weaker_keys(key):
+    pattern = parse_key(key) if record.conditional else None
+    for weaker, dropped in weaker_relations(key).items():
+        if pattern is not None and judged_in_the_pm(pattern, dropped):
+            continue
         other = records.get(weaker)
         if other is None:
             other = branch_record(weaker)
