@@ -189,3 +189,33 @@ def test_planar_legs_give_2T1R_rows(synthesis):
     wanted = {structure_text(parse_key(key)): name for name, key in PLANAR_LEGS.items()}
     missing = [name for text, name in wanted.items() if text not in legs]
     assert not missing, f"planar legs without a 2T1R row: {missing}; legs: {sorted(legs)}"
+
+
+# --------------------------------------------------------------------------
+# which relations are essential
+
+
+def _essential_alone(key):
+    from gapoc.synth.library import _essential
+
+    return _essential(key, {key: branch_record(key)})
+
+
+@pytest.mark.parametrize("key", [
+    "P.P.R.R|0.1.2.3|1-2,1-3|2-3|",            # P-P-U, P2 ⊥ both U axes (2T1R)
+    "P.R.R.P|0.1.2.3|0-1,0-2|1-2|",            # P-U-P, P1 ⊥ both U axes
+    "P.R.P.R|0.1.2.3|0-1,0-2,0-3|1-3|",        # P1 ⊥ R2, P3, R4; R2, R4 concurrent
+])
+def test_right_angles_of_a_group_frame_are_kept_in_conditional_patterns(key):
+    record = branch_record(key)
+    assert record.conditional
+    assert _essential_alone(key)
+
+
+def test_other_redundant_right_angles_are_still_dropped():
+    # a persistent pattern is judged by its POC: P1 ⊥ P2 besides P1 ⊥ R3 changes nothing,
+    # P1 ⊥ R3 besides P2 ⊥ R3 makes the leg planar
+    key = "P.P.R|0.1.2|0-1,0-2||"
+    assert branch_record(key).persistent
+    assert not _essential_alone(key)
+    assert _essential_alone("P.P.R|0.1.2|0-2,1-2||")
