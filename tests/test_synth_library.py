@@ -18,10 +18,10 @@ import pytest
 from gapoc.exact import cross, dot, is_zero, sub
 from gapoc.mechanism import branch_pairs
 from gapoc.synth.assembly import assembly_options, build_parallel_mechanism
-from gapoc.synth.branches import branch_record, instance_seed, weaker_keys
+from gapoc.synth.branches import branch_record, instance_seed, weaker_relations
 from gapoc.synth.instances import (build_branch, relations_after_float_motion,
                                    relations_after_motion)
-from gapoc.synth.library import build_library
+from gapoc.synth.library import build_library, judged_in_the_pm
 from gapoc.synth.patterns import enumerate_patterns, parse_key, pattern_key
 from gapoc.synth.search import float_screen_numbers, mechanism_numbers
 
@@ -94,8 +94,11 @@ def geometry_problems(pattern, branch):
         if any(p is None for _, p in lines) or not _through_one_point(lines):
             problems.append(f"axes {group} do not pass through one point")
         grouped.update(zip(group, group[1:]))
-        if len(group) < n and len({pairs[i].joint for i in group}) != 1:
+        consecutive = group[-1] - group[0] == len(group) - 1
+        if consecutive and len(group) < n and len({pairs[i].joint for i in group}) != 1:
             problems.append(f"concurrent group {group} is not one U or S joint")
+        if not consecutive and len({pairs[i].joint for i in group}) != len(group):
+            problems.append(f"concurrent group {group} (not consecutive) shares a joint")
     in_groups = {i for group in pattern.concurrent for i in group}
     for a, b in pattern.coaxial:
         # a P has no position: R then P coaxial is R ∥ P (checked above), printed as a C;
@@ -207,7 +210,10 @@ def test_float_persistence_agrees_with_exact_motion():
 def test_persistence_examples():
     assert branch_record(RRR_PARALLEL).persistent
     r13 = branch_record(RRR_1_3)
-    assert not r13.persistent and not r13.conditional
+    # R1 keeps its direction to the base, R3 to the platform: the platform's motion
+    # can keep R3 ∥ R1 (the rotations decide, not where the P's are)
+    assert not r13.persistent and r13.conditional
+    assert not branch_record("R.R.R.R.R.R|0.1.2.3.1.4|||").conditional   # R2 ∥ R5, both turn
     tsai = branch_record(TSAI)
     assert not tsai.persistent and tsai.conditional
     assert tsai.numbers == (5, 2, 3, 3)
@@ -237,7 +243,7 @@ def test_rank_degenerate_branches_are_left_out(library4, synth_cache):
 
 def test_counts_add_up(library4):
     lib = library4
-    keys = [pattern_key(p) for p in enumerate_patterns(4, max_perpendicular=1)]
+    keys = [pattern_key(p) for p in enumerate_patterns(4)]
     assert lib.counts["enumerated"] == len(keys) == len(set(keys))
     assert set(keys) <= set(lib.records)
     assert lib.counts["kept"] == len(lib.kept)
@@ -251,12 +257,16 @@ def test_counts_add_up(library4):
     assert lib.counts["not_persistent"] == sum(not records[k].persistent
                                                and not records[k].conditional for k in keys)
     # a key is left out exactly when a pattern with one relation fewer has its numbers
-    # and its qualified POC text
+    # and its qualified POC text (in a conditional pattern, not counting the right angles
+    # of a group frame: library.judged_in_the_pm)
     kept = set(lib.kept)
     rng = random.Random(2)
     left_out = [k for k in usable if k not in kept]
     for key in rng.sample(left_out, 40) + rng.sample(list(kept), 40):
-        numbers = [(records.get(w) or branch_record(w)) for w in weaker_keys(key)]
+        pattern = parse_key(key)
+        weaker = [w for w, dropped in weaker_relations(key).items()
+                  if not (records[key].conditional and judged_in_the_pm(pattern, dropped))]
+        numbers = [(records.get(w) or branch_record(w)) for w in weaker]
         same = any(r.dim and r.numbers == records[key].numbers and r.text == records[key].text
                    for r in numbers)
         assert same == (key not in kept), key
