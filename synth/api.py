@@ -38,7 +38,7 @@ __all__ = ["synthesize", "Catalogue", "CatalogueRow", "SYNTHESIS_OPTIONS", "rule
 SYNTHESIS_OPTIONS = MappingProxyType({
     "branches": None, "max_joints": 5, "helical": False, "allow_redundant": False,
     "allow_idle": False, "mixed": False, "jobs": 1, "backend": "loky", "scheduler": None,
-    "progress": False, "cache": True, "max_perpendicular": 1,
+    "progress": False, "cache": True, "max_perpendicular": None,
     "joint_types": ("R", "P", "Pa"), "check_rules": False,
 })
 
@@ -172,7 +172,8 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     Options (keywords, defaults in :data:`SYNTHESIS_OPTIONS`): ``branches``,
     ``max_joints``, ``helical``, ``allow_redundant``, ``allow_idle``,
     ``mixed``, ``jobs``, ``backend``, ``scheduler``, ``progress``, ``cache``,
-    ``max_perpendicular`` (an integer ≥ 0), ``joint_types``, ``check_rules`` (the
+    ``max_perpendicular`` (an integer ≥ 0; None: 4 right angles for legs of up to 4
+    joints, 1 for longer ones), ``joint_types``, ``check_rules`` (the
     engine on every branch pattern, disagreements with Yang's rules listed by
     :meth:`Catalogue.summary` and ``Catalogue.disagreements``).  An unknown
     option is refused by name.

@@ -65,8 +65,9 @@ def _target_texts(targets, targets_file) -> list:
               show_default=True)
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
 @click.option("--no-cache", is_flag=True, help="Recompute the branch library.")
-@click.option("--max-perpendicular", type=int, default=1, show_default=True, metavar="N",
-              help="Most right angles (perpendicular class pairs) per branch pattern.")
+@click.option("--max-perpendicular", type=int, default=None, metavar="N",
+              help="Most right angles (perpendicular class pairs, any two classes) per branch "
+                   "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")
 @click.option("--check-rules", is_flag=True,
               help="Run the GA engine on every branch pattern and report where Yang's union "
                    "rules disagree (the rows are the same as without it).")

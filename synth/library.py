@@ -28,15 +28,17 @@ redundancy is allowed), its relations persist (or are conditional, see
 one of them changes the POC, its numbers or its qualifiers (``R⊥P-S`` ties
 the translations to the R axis, ``R-P-S`` does not).  P ∥ R, coaxiality
 (C) and the concurrency of a U or an S are kept as the literature's design
-choices (see :func:`gapoc.synth.branches.weaker_keys`).
+choices (see :func:`gapoc.synth.branches.weaker_keys`); so are, in a
+conditional pattern, the right angles that shape a concurrent group's frame
+(:func:`judged_in_the_pm`).
 
 Examples
 --------
 >>> lib = build_library(3, jobs=1, cache=False)
 >>> lib.counts["enumerated"], lib.counts["kept"] > 0
-(267, True)
+(537, True)
 >>> ruled = build_library(3, jobs=1, cache=False, targets=[(3, 0)])
->>> ruled.counts["engine_records"] < ruled.counts["enumerated"] == 267
+>>> ruled.counts["engine_records"] < ruled.counts["enumerated"] == 537
 True
 >>> set(ruled.kept) == {k for k in lib.kept if lib.records[k].translations >= 3
 ...                     and lib.records[k].dim < 6}
@@ -56,7 +58,7 @@ from pathlib import Path
 
 from gapoc.errors import GapocError
 
-from .branches import BranchRecord, branch_record, branch_records, weaker_keys
+from .branches import BranchRecord, branch_record, branch_records, weaker_relations
 from .parallel import chunked, run_tasks
 from .patterns import enumerate_patterns, parse_key, pattern_key
 
@@ -64,7 +66,7 @@ __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory", "ca
            "can_reach", "rule_screen", "check_targets"]
 
 #: bump when a change alters any record
-LIBRARY_VERSION = 13
+LIBRARY_VERSION = 14
 
 _CHUNK = 400
 
@@ -84,7 +86,7 @@ def cache_directory() -> str:
 
 def _cache_path(max_joints, helical, max_perpendicular, joint_types):
     kinds = "".join(sorted(joint_types))
-    name = (f"branches-v{LIBRARY_VERSION}-j{max_joints}-h{int(helical)}-p{max_perpendicular}"
+    name = (f"branches-v{LIBRARY_VERSION}-j{max_joints}-h{int(helical)}-p{"auto" if max_perpendicular is None else max_perpendicular}"
             f"-{kinds}.json")
     return os.path.join(cache_directory(), name)
 
@@ -244,14 +246,50 @@ def _predicted_numbers(keys):
     return [predict_key(k).numbers for k in keys]
 
 
-def _essential(key, records, weaker=None, store=None):
-    """No weaker pattern (``weaker``, else every one) has this record's numbers and text.
+def judged_in_the_pm(pattern, dropped) -> bool:
+    """Whether a right angle of a conditional pattern shapes a concurrent group's frame.
 
-    A weaker record not in ``records`` is read from ``store`` (the cache) or computed,
-    and added to both.
+    The right angles among a group's axes, and those of a class ⊥ every
+    axis of a group (the normal of a U's plane) to anything, matter while
+    the leg moves as the PM lets it (both U axes turning), which the leg's
+    POC at a generic pose cannot show: ``P-P-U`` with P2 ⊥ both U axes has
+    the POC of P2 ⊥ the second alone.  The PM's verification judges them.
+
+    >>> from gapoc.axis_pattern import parse_key
+    >>> judged_in_the_pm(parse_key("P.P.R.R|0.1.2.3|1-2,1-3|2-3|"), {1, 2})
+    True
+    >>> judged_in_the_pm(parse_key("P.P.R.R|0.1.2.3|0-2,1-3|2-3|"), {0, 2})
+    False
+    """
+    if len(dropped) != 2 or tuple(sorted(dropped)) not in pattern.perpendicular:
+        return False
+    for group in pattern.concurrent:
+        axes = {pattern.classes[i] for i in group}
+        if set(dropped) <= axes:
+            return True
+        normals = {x for x in set(pattern.classes) - axes
+                   if all(tuple(sorted((x, c))) in pattern.perpendicular for c in axes)}
+        if set(dropped) & normals:
+            return True
+    return False
+
+
+def _essential(key, records, weaker=None, store=None):
+    """Whether dropping any one relation changes the leg's POC: no weaker pattern
+    (``weaker``, else every one) has this record's numbers and text.
+
+    A conditional record (relations that only the PM's motion keeps) keeps
+    the right angles that shape a concurrent group's frame
+    (:func:`judged_in_the_pm`) whatever the leg's POC says.  A weaker record
+    not in ``records`` is read from ``store`` (the cache) or computed, and
+    added to both.
     """
     record = records[key]
-    for other_key in weaker_keys(key) if weaker is None else weaker:
+    pattern = parse_key(key) if record.conditional else None
+    relations = weaker_relations(key)
+    for other_key in relations if weaker is None else weaker:
+        if pattern is not None and judged_in_the_pm(pattern, relations[other_key]):
+            continue
         other = records.get(other_key)
         if other is None:
             other = (store or {}).get(other_key) or branch_record(other_key)
@@ -264,7 +302,7 @@ def _essential(key, records, weaker=None, store=None):
 
 
 def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant: bool = False,
-                  max_perpendicular: int = 1, joint_types=("R", "P", "Pa"), jobs: int = 1,
+                  max_perpendicular: int | None = None, joint_types=("R", "P", "Pa"), jobs: int = 1,
                   backend: str = "loky", scheduler=None, progress: bool = False,
                   cache: bool = True, targets=None, check_rules: bool = False) -> Library:
     """Enumerate patterns, let the rules choose, compute the engine's records, keep the useful.
@@ -276,9 +314,11 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
     whole library, ``counts["rank_degenerate"]`` among them).  ``check_rules``: the engine on
     every pattern, disagreements with the rules listed.
     """
-    if isinstance(max_perpendicular, bool) or not isinstance(max_perpendicular, int) \
-            or max_perpendicular < 0:
-        raise GapocError(f"max_perpendicular must be an integer ≥ 0, got {max_perpendicular!r}")
+    if max_perpendicular is not None and (
+            isinstance(max_perpendicular, bool) or not isinstance(max_perpendicular, int)
+            or max_perpendicular < 0):
+        raise GapocError(f"max_perpendicular must be an integer ≥ 0 or None (by leg length), "
+                         f"got {max_perpendicular!r}")
     targets = None if targets is None else check_targets(targets)
     records_path = _cache_path(max_joints, helical, max_perpendicular, joint_types)
     selection_path = None

@@ -155,7 +155,7 @@ def test_no_second_builder_appears():
             name = f"{folder}/{path.name}"
             if makes and name not in allowed:
                 builders.append(name)
-            if folder == "synth":
+            if folder == "synth":   # (patterns.direction_order probes directions, builds none)
                 assert "random_direction" not in path.read_text(encoding="utf-8"), name
     assert builders == []
 
