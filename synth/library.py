@@ -58,7 +58,8 @@ from pathlib import Path
 
 from gapoc.errors import GapocError
 
-from .branches import BranchRecord, branch_record, branch_records, weaker_relations
+from .branches import (BranchRecord, branch_record, branch_records, weaker_keys,
+                       weaker_relations)
 from .parallel import chunked, run_tasks
 from .patterns import enumerate_patterns, parse_key, pattern_key
 
@@ -86,7 +87,8 @@ def cache_directory() -> str:
 
 def _cache_path(max_joints, helical, max_perpendicular, joint_types):
     kinds = "".join(sorted(joint_types))
-    name = (f"branches-v{LIBRARY_VERSION}-j{max_joints}-h{int(helical)}-p{"auto" if max_perpendicular is None else max_perpendicular}"
+    right_angles = "auto" if max_perpendicular is None else max_perpendicular
+    name = (f"branches-v{LIBRARY_VERSION}-j{max_joints}-h{int(helical)}-p{right_angles}"
             f"-{kinds}.json")
     return os.path.join(cache_directory(), name)
 

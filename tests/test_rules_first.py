@@ -50,7 +50,7 @@ def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
                                       targets))
     assert ruled.kept == expected and ruled.counts["kept"] == len(expected) > 0
     assert ruled.counts["enumerated"] == whole4.counts["enumerated"]
-    keys = [pattern_key(p) for p in enumerate_patterns(4, max_perpendicular=1)]
+    keys = [pattern_key(p) for p in enumerate_patterns(4)]
     assert ruled.counts["ruled_out"] == sum(
         1 for k in keys
         if not can_take_part(whole4.records[k].numbers, whole4.records[k].freedom, targets))
@@ -74,8 +74,9 @@ def test_check_rules_agrees_and_keeps_the_same(synth_cache):
     checked = build_library(4, jobs=2, targets=TARGETS, check_rules=True)
     assert checked.kept == ruled.kept
     assert checked.counts["rule_disagreements"] == 0 and checked.disagreements == ()
-    assert checked.counts["engine_records"] > max(checked.counts["enumerated"],
-                                                  ruled.counts["engine_records"])
+    # every pattern (their weaker patterns are enumerated too), more than the rules let in
+    assert checked.counts["engine_records"] >= checked.counts["enumerated"] > \
+        ruled.counts["engine_records"]
     assert {k: v for k, v in checked.counts.items()
             if k not in ("rule_disagreements", "engine_records")} == \
         {k: v for k, v in ruled.counts.items() if k != "engine_records"}
