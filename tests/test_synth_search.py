@@ -29,7 +29,8 @@ from gapoc.synth.targets import parse_target
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
 
-SMALL = [("1T0R", {"max_joints": 3}), ("2T0R", {"max_joints": 4})]
+# 2T0R at max-joints 4 takes minutes with right angles between any classes: 3 is enough here
+SMALL = [("1T0R", {"max_joints": 3}), ("2T0R", {"max_joints": 3})]
 
 
 @pytest.fixture(scope="module", params=SMALL, ids=[t for t, _ in SMALL])

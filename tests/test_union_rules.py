@@ -6,7 +6,7 @@ integer instances.  Two independent ways to the same numbers, compared on
 every default pattern with up to four joints (right angles between any two
 classes, up to four; the library's records, shared with the synthesis tests
 through the session cache), a sample of the default five-joint enumeration
-(all of it, 415 307 patterns, in the ``slow`` run), every helical pattern
+(all of it, 84 723 patterns, in the ``slow`` run), every helical pattern
 with up to four joints (``--with-helical``) and a sample with six joints;
 then the SOC units of YANG.md, the laws the rules must obey, and the input
 checks.
@@ -88,9 +88,12 @@ def test_every_pattern_up_to_four_joints_agrees_with_the_engine(synth_cache):
 
 
 def test_default_five_joint_sample_agrees_with_the_engine():
-    """Every 97th five-joint pattern of the default enumeration (4 142 of 401 758;
-    the whole of it is ``bench/check_union_rules.py --max-perpendicular 4``)."""
-    keys = [pattern_key(p) for p in enumerate_patterns(5, min_joints=5)][::97]
+    """Every 97th five-joint pattern with up to four right angles (4 142 of 401 758, what
+    ``--max-perpendicular 4`` enumerates; the default has one at five joints and is
+    compared whole in the ``slow`` run; all of it: ``bench/check_union_rules.py
+    --max-perpendicular 4``)."""
+    keys = [pattern_key(p) for p in enumerate_patterns(5, min_joints=5,
+                                                        max_perpendicular=4)][::97]
     assert len(keys) > 4100
     assert sum(1 for k in keys if len(parse_key(k).perpendicular) >= 2) > 3000
     bad = _disagreements(keys)
@@ -99,11 +102,11 @@ def test_default_five_joint_sample_agrees_with_the_engine():
 
 @pytest.mark.slow
 def test_every_enumerated_branch_agrees_with_the_engine(synth_cache):
-    """The synthesiser's default enumeration, every pattern (415 307 up to five joints,
-    about 45 CPU minutes cold)."""
+    """The synthesiser's default enumeration, every pattern (84 723 up to five joints:
+    four right angles up to four joints, one at five)."""
     library = build_library(5, jobs=2)
     keys = [pattern_key(p) for p in enumerate_patterns(5)]
-    assert len(keys) > 400000 and set(keys) <= set(library.records)
+    assert len(keys) == 84723 and set(keys) <= set(library.records)
     bad = _disagreements(keys, library.records)
     assert not bad, _report(bad)
 
