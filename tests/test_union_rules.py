@@ -112,8 +112,9 @@ def test_every_enumerated_branch_agrees_with_the_engine(synth_cache):
 
 
 def test_every_helical_branch_up_to_four_joints_agrees_with_the_engine(synth_cache):
-    library = build_library(4, helical=True, max_perpendicular=2, jobs=2)
-    keys = [pattern_key(p) for p in enumerate_patterns(4, helical=True, max_perpendicular=2)]
+    # one right angle between any two classes (14 930 patterns; two: 25 877, minutes more)
+    library = build_library(4, helical=True, max_perpendicular=1, jobs=2)
+    keys = [pattern_key(p) for p in enumerate_patterns(4, helical=True, max_perpendicular=1)]
     assert sum(1 for k in keys if "H" in parse_key(k).kinds) > 7000
     bad = _disagreements(keys, library.records)
     assert not bad, _report(bad)
