@@ -32,21 +32,23 @@ from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
 # default test run; `pytest -m slow` (and .ci/run) runs it
 pytestmark = pytest.mark.slow
 
-# The main job's settings for 3T0R; the other long runs state one right angle per leg
-# (between any two classes): every set a leg can hold multiplies their time many times over
-# (2T0R at max-joints 4 and 1T2R at 5 each took over ten minutes), and the literature
-# structures below need at most one.
+# The main job's settings for 3T0R.  The other long runs leave right angles out (or keep
+# the old max-joints): the wider vocabulary multiplies their candidates (1T2R at max-joints 5
+# with R and P: 17 985 legs that can take part with one right angle, 4 111 with none; 2T0R at
+# max-joints 4: 4 122 against 1 387), and the literature structures and names below need none
+# (3-RPS is R-P-S with its assembly condition).  The vocabulary itself is tested by
+# tests/test_vocabulary.py and the brute-force comparison.
 RUNS = {
     "3T0R": {"max_joints": 5},
     "3T1R": {"branches": 4, "max_joints": 4},
     "0T3R": {"max_joints": 3},
-    "1T2R": {"max_joints": 5, "joint_types": ("R", "P"), "max_perpendicular": 1},
+    "1T2R": {"max_joints": 5, "joint_types": ("R", "P"), "max_perpendicular": 0},
     "2T1R": {"max_joints": 3},
-    "2T0R": {"max_joints": 4, "max_perpendicular": 1},
+    "2T0R": {"max_joints": 3},
     "1T0R": {"max_joints": 3},
     "0T2R": {"max_joints": 3},
     "3T2R": {"branches": 5, "max_joints": 5, "joint_types": ("R", "P"),
-             "max_perpendicular": 1},
+             "max_perpendicular": 0},
 }
 
 EXPECTED_STRUCTURES = {
