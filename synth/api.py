@@ -84,8 +84,10 @@ class Catalogue:
 
     @property
     def disagreements(self) -> tuple:
-        """With ``check_rules``: ``(key, engine numbers, rules' numbers)`` of every branch
-        pattern where Yang's rules and the GA engine differ (empty when they agree)."""
+        """With ``check_rules``: ``(key, engine, rules)`` of every branch pattern where Yang's
+        rules and the GA engine differ (empty when they agree): the numbers, else the
+        qualified texts where the rules' texts decide, or ``"kept"``/``"dropped"`` where the
+        engine's selection and the rules-first selection differ."""
         return self._results[0].disagreements if self._results else ()
 
     def write(self, out_dir, *, keep_rejected: bool = False, sort: str | None = None,
@@ -118,14 +120,15 @@ def rule_check_text(disagreements, limit: int = 20) -> str:
     >>> print(rule_check_text(()))
     check-rules: Yang's rules and the GA engine agree on every pattern
     >>> print(rule_check_text([("R.R|0.0|||", (2, 1, 1, 2), (2, 1, 1, 1))]))
-    check-rules: 1 pattern where Yang's rules and the GA engine disagree (engine → rules, numbers dim r t span):
+    check-rules: 1 pattern where Yang's rules and the GA engine disagree (engine → rules: numbers dim r t span, text, or selection):
       R.R|0.0|||  (2, 1, 1, 2) → (2, 1, 1, 1)
     """
     if not disagreements:
         return "check-rules: Yang's rules and the GA engine agree on every pattern"
     count = len(disagreements)
     lines = [f"check-rules: {count} pattern{'s' if count != 1 else ''} where Yang's rules and "
-             f"the GA engine disagree (engine → rules, numbers dim r t span):"]
+             f"the GA engine disagree (engine → rules: numbers dim r t span, text, or "
+             f"selection):"]
     lines += [f"  {key}  {engine} → {rules}" for key, engine, rules in disagreements[:limit]]
     if count > limit:
         lines.append(f"  ... {count - limit} more (Catalogue.disagreements lists them all)")

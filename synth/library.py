@@ -1,19 +1,26 @@
 """The branch library: the enumerated patterns with their exact POC numbers.
 
 Yang's union rules decide first.  :func:`gapoc.rules.union.predict_poc`
-gives every enumerated pattern its numbers (dim, r, t, span) symbolically;
-with ``targets`` only the patterns that can take part in one of them (at
-least ``a`` translations and ``b`` rotations, dim < 6 unless the target is
-6-dimensional, not rank-degenerate unless redundancy is allowed) and the
-weaker patterns the essential-relation test must compare them with (those
-the rules give the same numbers) go to the GA engine
-(:func:`gapoc.synth.branches.branch_record`), which computes their records
-exactly: persistence and the qualified POC text need an instance.  Without
-``targets`` the engine computes every pattern (the whole library).  With
-``check_rules`` the engine computes every pattern and every weaker pattern,
-the selection is made from the engine's numbers alone, and every pattern
-whose predicted numbers differ from the engine's is listed in
-``Library.disagreements`` (``counts["rule_disagreements"]``).
+gives every enumerated pattern its numbers (dim, r, t, span) and its
+qualified text symbolically, and the rules make the comparisons with the
+weaker patterns (:func:`rule_screen`): with ``targets``, a pattern that can
+take part in one of them (at least ``a`` translations and ``b`` rotations,
+dim < 6 unless the target is 6-dimensional, not rank-degenerate unless
+redundancy is allowed) and that a weaker pattern matches in numbers and
+text is inessential by the rules alone (``counts["inessential_by_rules"]``;
+texts decide where they are the engine's, :func:`texts_decide`).  Only the
+rest, and the weaker patterns the rules could not tell apart from them, go
+to the GA engine (:func:`gapoc.synth.branches.branch_record`), which
+computes their records exactly: persistence and the qualified POC text need
+an instance; where the engine's record is not the rules' prediction, the
+engine compares with every weaker pattern.  Without ``targets`` the engine
+computes every pattern (the whole library).  With ``check_rules`` the engine
+computes every pattern and every weaker pattern, the selection is made from
+the engine's records alone, and ``Library.disagreements``
+(``counts["rule_disagreements"]``) lists every pattern whose predicted
+numbers (or deciding text) differ from the engine's, and every pattern that
+the engine's selection and the rules-first selection on the same records do
+not both keep.
 
 Records are cached on disk per key (``$GAPOC_CACHE``, else
 ``~/.cache/gapoc``; records accumulate in one file per enumeration): a
@@ -53,6 +60,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -64,12 +72,14 @@ from .parallel import chunked, run_tasks
 from .patterns import enumerate_patterns, parse_key, pattern_key
 
 __all__ = ["Library", "build_library", "LIBRARY_VERSION", "cache_directory", "can_take_part",
-           "can_reach", "rule_screen", "check_targets"]
+           "can_reach", "rule_screen", "check_targets", "comparable_text", "texts_decide"]
 
 #: bump when a change alters any record
 LIBRARY_VERSION = 14
 
 _CHUNK = 400
+
+_AXIS_NAME = re.compile(r"\b(?:Pa|R|P|H|A)(\d+)")
 
 
 @dataclass(frozen=True)
@@ -77,7 +87,7 @@ class Library:
     records: dict          # key -> BranchRecord: every pattern this selection read
     kept: tuple            # keys kept for synthesis, in enumeration order
     counts: dict
-    disagreements: tuple = ()   # (key, engine numbers, predicted numbers), with check_rules
+    disagreements: tuple = ()   # (key, engine, rules): numbers, texts or verdicts
 
 
 def cache_directory() -> str:
@@ -191,39 +201,83 @@ def can_take_part(numbers, freedom: int, targets, allow_redundant: bool = False)
                for a, b in targets)
 
 
+def comparable_text(text: str) -> str:
+    """A qualified POC text with every axis named ``A`` and its number, as the engine
+    names them (the rules write ``R1``, ``P2``, ``Pa3``): rules and engine compare.
+
+    >>> comparable_text("[t^3; r^2(∥◇(R1,Pa3))]")
+    '[t^3; r^2(∥◇(A1,A3))]'
+    """
+    return _AXIS_NAME.sub(r"A\1", text)
+
+
 def rule_screen(task):
-    """The rules' verdict on a chunk of keys: ``[(numbers, ties or None), ...]``.
+    """The rules' verdict on a chunk of keys: ``[(numbers, text, ties or None), ...]``.
 
     ``task`` is ``(keys, targets, allow_redundant)``.  For each key, its
-    predicted numbers and, when it can take part in a target, the weaker
-    keys (:func:`gapoc.synth.branches.weaker_keys`) the rules give the same
-    numbers: only those can make one of its relations inessential.
+    predicted numbers and text (:func:`comparable_text`) and, when it can
+    take part in a target, its **ties** ``[(weaker key, decides), ...]``:
+    the weaker keys (:func:`gapoc.synth.branches.weaker_relations`) that the
+    rules give the same numbers, which alone can make one of its relations
+    inessential.  The rules also compare the texts where their text is the
+    engine's (:func:`texts_decide`): there a tie with another text is no tie,
+    and a tie with the same text **decides** (the key is inessential) unless
+    the relation it drops is one the PM judges (:func:`judged_in_the_pm`;
+    the engine's record says whether the key is conditional).  The other
+    ties go to the engine.
 
     >>> rule_screen((["R.R.R|0.0.0|||", "P.P.P|0.1.2|||"], [(3, 0)], False))
-    [((3, 1, 2, 2), None), ((3, 0, 3, 3), [])]
+    [((3, 1, 2, 2), '[t^2(⊥A1); r^1(∥A1)]', None), ((3, 0, 3, 3), '[t^3; r^0]', [])]
+    >>> rule_screen((["P.P.P|0.1.2|0-1||"], [(3, 0)], False))     # P1 ⊥ P2 changes nothing
+    [((3, 0, 3, 3), '[t^3; r^0]', [('P.P.P|0.1.2|||', True)])]
     """
     from gapoc.rules.union import predict_key, predict_poc
 
     keys, targets, allow_redundant = task
     predicted = {}
 
-    def numbers_of(key):          # weaker keys repeat across a chunk
+    def verdict_of(key, pattern=None):    # weaker keys repeat across a chunk
         if key not in predicted:
-            predicted[key] = predict_key(key).numbers
+            poc = predict_poc(pattern) if pattern is not None else predict_key(key)
+            predicted[key] = (poc.numbers, comparable_text(poc.text))
         return predicted[key]
 
     out = []
     for key in keys:
         pattern = parse_key(key)
         if not can_reach(pattern, targets):
-            out.append((None, None))
+            out.append((None, None, None))
             continue
-        numbers = predicted.get(key) or predict_poc(pattern).numbers
+        numbers, text = verdict_of(key, pattern)
         if not can_take_part(numbers, pattern.size, targets, allow_redundant):
-            out.append((numbers, None))
+            out.append((numbers, text, None))
             continue
-        out.append((numbers, [w for w in weaker_keys(key) if numbers_of(w) == numbers]))
+        ties = []
+        for weaker, dropped in weaker_relations(key).items():
+            other_numbers, other_text = verdict_of(weaker)
+            if other_numbers != numbers:
+                continue
+            if not texts_decide(numbers):
+                ties.append((weaker, False))
+            elif other_text == text:
+                ties.append((weaker, not judged_in_the_pm(pattern, dropped)))
+        out.append((numbers, text, ties))
     return out
+
+
+def texts_decide(numbers) -> bool:
+    """Whether the rules' qualified text is the engine's for a pattern with these numbers.
+
+    Rule 1 qualifies the rotations exactly (the directions of the rotation
+    classes); the rules do not always qualify a translation subspace of
+    dimension 1 or 2 (``R-R∥R-R`` with R1 ⊥ R2 spans ``t^1(⊥◇(A1,A2))``,
+    the rules write ``t^1``), so their texts decide only with three
+    translations, which need no qualifier.
+
+    >>> texts_decide((3, 0, 3, 3)), texts_decide((4, 3, 1, 3))
+    (True, False)
+    """
+    return numbers[2] == 3
 
 
 def can_reach(pattern, targets) -> bool:
@@ -242,10 +296,11 @@ def can_reach(pattern, targets) -> bool:
     return any(pattern.size >= a + b and min(3, rotation_classes) >= b for a, b in targets)
 
 
-def _predicted_numbers(keys):
+def _predicted(keys):
+    """The rules' ``(numbers, comparable text)`` of each key."""
     from gapoc.rules.union import predict_key
 
-    return [predict_key(k).numbers for k in keys]
+    return [(p.numbers, comparable_text(p.text)) for p in map(predict_key, keys)]
 
 
 def judged_in_the_pm(pattern, dropped) -> bool:
@@ -354,6 +409,10 @@ def build_library(max_joints: int = 5, *, helical: bool = False, allow_redundant
     if targets is None or check_rules:
         library = _engine_library(keys, store, compute, run, targets, allow_redundant,
                                   check_rules)
+        if check_rules and targets is not None:   # the rules' comparisons on the same records
+            library = _selection_check(library, _rules_first_library(
+                keys, dict(store), compute, run, targets, allow_redundant,
+                chunk_size(len(keys))))
     else:
         library = _rules_first_library(keys, store, compute, run, targets, allow_redundant,
                                        chunk_size(len(keys)))
@@ -390,18 +449,34 @@ def _rules_first_library(keys, store, compute, run, targets, allow_redundant, si
                                                     for chunk in chunked(keys, size)],
                                       "rules")
                 for item in chunk]
-    ties = {k: t for k, (_, t) in zip(keys, screened) if t is not None}
-    candidates = [k for k in keys if k in ties]
-    records = compute(list(dict.fromkeys(candidates
-                                         + [w for k in candidates for w in ties[k]])))
+    verdicts = {k: (numbers, text) for k, (numbers, text, t) in zip(keys, screened)
+                if t is not None}
+    ties = {k: t for k, (_, _, t) in zip(keys, screened) if t is not None}
+    # the rules compare with the weaker patterns; what they cannot decide goes to the engine
+    survivors = [k for k in keys if k in ties and not any(decides for _, decides in ties[k])]
+    judged = {k: [w for w, _ in ties[k]] for k in survivors}
+    records = compute(list(dict.fromkeys(survivors + [w for k in survivors for w in judged[k]])))
     # the engine's numbers decide: a candidate the engine places elsewhere is dropped
-    candidates = [k for k in candidates if can_take_part(records[k].numbers, records[k].freedom,
-                                                         targets, allow_redundant)]
-    kept, counts = _select(candidates, records, allow_redundant, ties.get, store)
+    candidates = [k for k in survivors if can_take_part(records[k].numbers, records[k].freedom,
+                                                        targets, allow_redundant)]
+
+    def weaker_of(key):
+        """The ties left to the engine, or every weaker pattern where the engine's record
+        is not the rules' prediction (their comparisons do not hold there)."""
+        record = records[key]
+        numbers, text = verdicts[key]
+        agree = record.numbers == numbers and (
+            not texts_decide(numbers) or comparable_text(record.text) == text)
+        return judged[key] if agree else None
+
+    kept, counts = _select(candidates, records, allow_redundant, weaker_of, store)
+    by_rules = len(ties) - len(survivors)
     counts = {"enumerated": len(keys),
               "ruled_out": len(keys) - len(ties),
-              "engine_records": len(set(ties) | {w for t in ties.values() for w in t}),
-              **counts}
+              "engine_records": len(set(survivors) | {w for t in judged.values() for w in t}),
+              "inessential_by_rules": by_rules,
+              **counts,
+              "inessential_relations": counts["inessential_relations"] + by_rules}
     return Library(records, kept, counts)
 
 
@@ -423,9 +498,31 @@ def _engine_library(keys, store, compute, run, targets, allow_redundant, check_r
               **counts}
     disagreements = ()
     if check_rules:
-        predicted = [n for chunk in run(_predicted_numbers, chunked(checked, _CHUNK), "rules")
-                     for n in chunk]
-        disagreements = tuple((k, records[k].numbers, p) for k, p in zip(checked, predicted)
-                              if records[k].numbers != p)
+        predicted = [v for chunk in run(_predicted, chunked(checked, _CHUNK), "rules")
+                     for v in chunk]
+        disagreements = tuple(_disagreements(checked, records, predicted))
         counts["rule_disagreements"] = len(disagreements)
     return Library(records, kept, counts, disagreements)
+
+
+def _disagreements(keys, records, predicted):
+    """``(key, engine, rules)`` where the numbers differ, else where the texts differ
+    and decide (:func:`texts_decide`)."""
+    for key, (numbers, text) in zip(keys, predicted):
+        record = records[key]
+        if record.numbers != numbers:
+            yield key, record.numbers, numbers
+        elif texts_decide(numbers) and record.text and comparable_text(record.text) != text:
+            yield key, record.text, text
+
+
+def _selection_check(library, ruled):
+    """``library`` (the engine's selection) with every key it and the rules-first
+    selection ``ruled`` do not both keep added to its disagreements."""
+    engine, rules = set(library.kept), set(ruled.kept)
+    verdicts = tuple((key, "kept" if key in engine else "dropped",
+                      "kept" if key in rules else "dropped")
+                     for key in library.records if (key in engine) != (key in rules))
+    disagreements = library.disagreements + verdicts
+    counts = dict(library.counts, rule_disagreements=len(disagreements))
+    return Library(library.records, library.kept, counts, disagreements)

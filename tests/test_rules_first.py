@@ -20,8 +20,9 @@ import gapoc.synth.library as library
 import gapoc.synth.search as search
 from gapoc.errors import GapocError
 from gapoc.synth.api import rule_check_text, synthesize
-from gapoc.synth.branches import weaker_keys
-from gapoc.synth.library import build_library, can_take_part, check_targets
+from gapoc.synth.branches import weaker_keys, weaker_relations
+from gapoc.synth.library import (build_library, can_take_part, check_targets, rule_screen,
+                                 texts_decide)
 from gapoc.synth.patterns import enumerate_patterns, pattern_key
 from gapoc.synth.task_cache import TaskCache
 
@@ -54,8 +55,9 @@ def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
     assert ruled.counts["ruled_out"] == sum(
         1 for k in keys
         if not can_take_part(whole4.records[k].numbers, whole4.records[k].freedom, targets))
-    # the engine saw only what can take part and the weaker patterns they tie with, fewer
-    # than the whole library needs: every pattern and the weaker patterns of the usable ones
+    # the engine saw only what can take part and the rules could not decide, and the weaker
+    # patterns they tie with: fewer than the whole library needs (every pattern and the
+    # weaker patterns of the usable ones)
     usable = [k for k in keys if whole4.records[k].dim and not whole4.records[k].degenerate
               and (whole4.records[k].persistent or whole4.records[k].conditional)]
     whole_engine = set(keys) | {w for k in usable for w in weaker_keys(k)}
@@ -77,9 +79,11 @@ def test_check_rules_agrees_and_keeps_the_same(synth_cache):
     # every pattern (their weaker patterns are enumerated too), more than the rules let in
     assert checked.counts["engine_records"] >= checked.counts["enumerated"] > \
         ruled.counts["engine_records"]
-    assert {k: v for k, v in checked.counts.items()
-            if k not in ("rule_disagreements", "engine_records")} == \
-        {k: v for k, v in ruled.counts.items() if k != "engine_records"}
+    # the same selection; what the rules decided alone has no engine record to count
+    same = ("enumerated", "ruled_out", "inessential_relations", "kept")
+    assert {k: checked.counts[k] for k in same} == {k: ruled.counts[k] for k in same}
+    assert 0 < ruled.counts["inessential_by_rules"] <= ruled.counts["inessential_relations"]
+    assert ruled.counts["conditional"] <= checked.counts["conditional"]
 
 
 def test_check_rules_lists_every_disagreement(monkeypatch):
@@ -90,6 +94,7 @@ def test_check_rules_lists_every_disagreement(monkeypatch):
 
     class Wrong:
         numbers = (9, 9, 9, 9)
+        text = "[t^3; r^3]"
 
     monkeypatch.setattr(union, "predict_key",
                         lambda key: Wrong if key in wrong else original(key))
@@ -101,6 +106,37 @@ def test_check_rules_lists_every_disagreement(monkeypatch):
     text = rule_check_text(checked.disagreements)
     assert "2 patterns where Yang's rules and the GA engine disagree" in text
     assert all(key in text for key in wrong)
+
+
+def test_check_rules_lists_a_wrong_comparison(whole4, monkeypatch):
+    """The rules made to tie a kept pattern with a weaker one: the rules-first selection
+    drops it, and ``check_rules`` lists the key with both verdicts."""
+    engine = build_library(4, jobs=1, cache=False, targets=[(3, 0)])
+    key = next(k for k in engine.kept if weaker_relations(k))
+    weaker = next(iter(weaker_relations(key)))
+    original = union.predict_key
+
+    def predict(k):
+        return original(key) if k == weaker else original(k)
+
+    monkeypatch.setattr(union, "predict_key", predict)
+    ruled = build_library(4, jobs=1, cache=False, targets=[(3, 0)])
+    assert key not in ruled.kept and ruled.counts["inessential_by_rules"] > \
+        engine.counts["inessential_by_rules"]
+    checked = build_library(4, jobs=1, targets=[(3, 0)], check_rules=True)   # records cached
+    assert checked.kept == engine.kept
+    assert (key, "kept", "dropped") in checked.disagreements
+    assert checked.counts["rule_disagreements"] == len(checked.disagreements)
+
+
+def test_rules_decide_texts_only_with_three_translations():
+    """Where the rules' text leaves a translation unqualified (R-R∥R-R, R1 ⊥ R2: the
+    engine's ``t^1(⊥◇(A1,A2))``) a tie goes to the engine instead of deciding."""
+    key = "R.R.R.R|0.1.1.2|0-1||"
+    [(numbers, text, ties)] = rule_screen(([key], [(0, 3)], False))
+    assert not texts_decide(numbers) and "R.R.R.R|0.1.1.2|||" in dict(ties)
+    assert not any(decides for _, decides in ties)
+    assert key in build_library(4, jobs=1, cache=False, targets=[(0, 3)]).kept
 
 
 def test_check_rules_writes_the_same_files(tmp_path, cli_env):
