@@ -92,17 +92,18 @@ class Catalogue:
 
     def write(self, out_dir, *, keep_rejected: bool = False, sort: str | None = None,
               filters: Mapping[str, Any] | None = None, page: bool = True,
-              jobs: int = 1) -> None:
+              jobs: int = 1, cache: bool = True) -> None:
         """Write ``catalogue.csv``, ``mechanisms/<id>.json`` and the page into ``out_dir``.
 
         The same files as the command line: rows in catalogue order or by the
         ``sort`` column, kept by ``filters`` (see :func:`gapoc.synth.output.write_outputs`);
-        ``page`` writes ``index.html`` with ``sketches/`` (drawn by ``jobs`` workers).
+        ``page`` writes ``index.html`` with ``sketches/`` (drawn by ``jobs`` workers and
+        kept in ``$GAPOC_CACHE`` unless ``cache`` is false).
         """
         from .output import write_outputs
 
         write_outputs(list(self._results), out_dir, keep_rejected=keep_rejected, sort=sort,
-                      filters=filters, page=page, jobs=jobs)
+                      filters=filters, page=page, jobs=jobs, cache=cache)
 
     def summary(self) -> str:
         """The terminal summary the CLI prints (one table per target)."""

@@ -64,7 +64,7 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--backend", type=click.Choice(["loky", "dask"]), default="loky",
               show_default=True)
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
-@click.option("--no-cache", is_flag=True, help="Recompute the branch library.")
+@click.option("--no-cache", is_flag=True, help="Recompute everything: branch library, per-task results, sketches.")
 @click.option("--max-perpendicular", type=int, default=None, metavar="N",
               help="Most right angles (perpendicular class pairs, any two classes) per branch "
                    "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")
@@ -116,7 +116,7 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
                         joint_types=tuple(j.strip() for j in joint_types.split(",")
                                           if j.strip()))
         catalogue.write(out_dir, keep_rejected=keep_rejected, sort=sort, filters=filters,
-                        page=not no_page, jobs=jobs)
+                        page=not no_page, jobs=jobs, cache=not no_cache)
     except GapocError as error:
         fail(error, FLAGS)
     if not quiet:

@@ -19,6 +19,7 @@ identical files for every ``jobs``.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import tempfile
@@ -71,17 +72,35 @@ def _sketch_chunk(items):
             for row_id, mechanism, actuated in items]
 
 
-def _sketches(rows, mechanisms, jobs):
-    """Every row's sketch, its actuators (the ``actuation`` column) drawn red."""
-    from .parallel import chunked, run_tasks
+def _sketches(rows, mechanisms, texts, jobs, cache=True):
+    """Every row's sketch, its actuators (the ``actuation`` column) drawn red.
 
-    items = [(row["id"], mechanisms[row["id"]],
-              tuple(x.strip() for x in str(row.get("actuation") or "").split(",") if x.strip()))
-             for row in rows]
+    A sketch is a function of the mechanism (its file's text ``texts[id]``),
+    the actuators and the code: with ``cache`` the drawings are kept in
+    ``$GAPOC_CACHE`` (:class:`~gapoc.synth.task_cache.TaskCache`, kind
+    ``sketches``) and a warm run draws only what is new.
+    """
+    from .library import cache_directory
+    from .parallel import chunked, run_tasks
+    from .task_cache import TaskCache
+
+    store = TaskCache(cache_directory(), kind="sketches") if cache else None
+    items, keys = [], {}
+    for row in rows:
+        actuated = tuple(x.strip() for x in str(row.get("actuation") or "").split(",")
+                         if x.strip())
+        keys[row["id"]] = (hashlib.sha256(texts[row["id"]].encode()).hexdigest(), actuated)
+        if store is None or keys[row["id"]] not in store.results:
+            items.append((row["id"], mechanisms[row["id"]], actuated))
     chunks = chunked(items, 24)
     done = run_tasks(_sketch_chunk, chunks, jobs=min(jobs, max(1, len(chunks))),
-                     label="sketches")
-    return {row_id: svg for chunk in done for row_id, svg in chunk}
+                     label="sketches") if chunks else []
+    drawn = {row_id: svg for chunk in done for row_id, svg in chunk}
+    if store is None:
+        return drawn
+    store.update((keys[row_id], svg) for row_id, svg in drawn.items())
+    store.save()
+    return {row["id"]: store.results[keys[row["id"]]] for row in rows}
 
 
 def _move_folder(staging, out_dir, name, files):
@@ -97,13 +116,14 @@ def _move_folder(staging, out_dir, name, files):
 
 
 def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | None = None,
-                  filters=None, page: bool = True, jobs: int = 1):
+                  filters=None, page: bool = True, jobs: int = 1, cache: bool = True):
     """Write the rows (and with ``keep_rejected`` the rejected rows) of ``results``.
 
     ``sort`` is a column of :data:`gapoc.synth.ranking.SORT_COLUMNS` (default: the
     score), ``filters`` a dict of :data:`FILTERS`; with ``page`` the folder also
-    gets ``index.html`` and ``sketches/`` (drawn by ``jobs`` workers).  Returns
-    the written rows.  Options are checked before anything is written.
+    gets ``index.html`` and ``sketches/`` (drawn by ``jobs`` workers, kept in
+    ``$GAPOC_CACHE`` unless ``cache`` is false).  Returns the written rows.
+    Options are checked before anything is written.
     """
     filters = dict(filters or {})
     unknown = sorted(set(filters) - set(FILTERS))
@@ -121,7 +141,8 @@ def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | 
         for row in filter_rows(chosen, **filters):
             rows.append(_public(row))
             mechanisms[row["id"]] = result.mechanisms[row["id"]]
-    sketches = _sketches(rows, mechanisms, jobs) if page else {}
+    texts = {k: dumps_mechanism(m) for k, m in mechanisms.items()}
+    sketches = _sketches(rows, mechanisms, texts, jobs, cache) if page else {}
     try:
         os.makedirs(out_dir, exist_ok=True)
         staging = tempfile.mkdtemp(prefix=".gapoc-staging-", dir=out_dir)
@@ -129,7 +150,7 @@ def write_outputs(results, out_dir, keep_rejected: bool = False, *, sort: str | 
         raise GapocError(f"cannot write to {out_dir}: {error.strerror}") from None
     try:
         _move_folder(staging, out_dir, "mechanisms",
-                     {f"{k}.json": dumps_mechanism(m) for k, m in mechanisms.items()})
+                     {f"{k}.json": text for k, text in texts.items()})
         if page:
             from .page import page_html
 

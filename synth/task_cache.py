@@ -59,11 +59,16 @@ def source_version() -> str:
 
 
 class TaskCache:
-    """The results of one code version, by task, loaded from and saved to ``folder``."""
+    """The results of one code version, by task, loaded from and saved to ``folder``.
 
-    def __init__(self, folder: str):
+    ``kind`` names the file (``tasks``: the search's; ``sketches``: the page's
+    drawings), so each stage loads only its own results.
+    """
+
+    def __init__(self, folder: str, kind: str = "tasks"):
         self.folder = folder
-        self.path = os.path.join(folder, f"tasks-{source_version()}.pickle")
+        self.kind = kind
+        self.path = os.path.join(folder, f"{kind}-{source_version()}.pickle")
         self.results = {}
         self.changed = False
         try:
@@ -90,7 +95,7 @@ class TaskCache:
             with os.fdopen(handle, "wb") as out:
                 pickle.dump(self.results, out, protocol=pickle.HIGHEST_PROTOCOL)
             os.replace(temporary, self.path)
-            for stale in Path(self.folder).glob("tasks-*.pickle"):
+            for stale in Path(self.folder).glob(f"{self.kind}-*.pickle"):
                 if str(stale) != self.path:
                     stale.unlink(missing_ok=True)
         except OSError:

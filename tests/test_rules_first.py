@@ -43,7 +43,7 @@ def whole4(synth_cache):
     return build_library(4, jobs=2)
 
 
-@pytest.mark.parametrize("targets", [[(3, 0)], [(0, 3)], TARGETS, [(1, 0)]])
+@pytest.mark.parametrize("targets", [[(3, 0)], [(0, 3)], TARGETS, [(1, 0)], [(3, 1)]])
 def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
     ruled = build_library(4, jobs=1, cache=False, targets=targets)
     expected = tuple(k for k in whole4.kept
@@ -69,6 +69,25 @@ def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
         ruled.counts["enumerated"]
     for key in ruled.kept:
         assert ruled.records[key] == whole4.records[key]
+
+
+#: the nine standard targets (README)
+NINE = [(3, 0), (3, 1), (3, 2), (0, 3), (1, 2), (2, 1), (2, 0), (1, 0), (0, 2)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("targets", [[(3, 0)], [(3, 1)], [(3, 2)], NINE])
+def test_rules_first_keeps_what_the_engine_keeps_at_five_joints(synth_cache, targets):
+    """The default enumeration (84 723 patterns): the rules' comparisons with weaker
+    patterns drop exactly what the engine's do, for the targets whose texts decide and for
+    the nine standard targets in one selection."""
+    whole = build_library(5, jobs=2)          # every record (shared with test_union_rules)
+    ruled = build_library(5, jobs=2, targets=targets)   # its records read from the cache
+    expected = tuple(k for k in whole.kept
+                     if can_take_part(whole.records[k].numbers, whole.records[k].freedom,
+                                      targets))
+    assert ruled.kept == expected and ruled.counts["inessential_by_rules"] > 0
+    assert all(ruled.records[k] == whole.records[k] for k in ruled.kept)
 
 
 def test_check_rules_agrees_and_keeps_the_same(synth_cache):
@@ -176,6 +195,26 @@ def test_a_warm_run_reads_everything_and_writes_the_same(tmp_path, monkeypatch):
     warm.write(tmp_path / "warm", page=False)
     assert folder_bytes(tmp_path / "cold") == folder_bytes(tmp_path / "warm")
     assert warm.counts_by_target == cold.counts_by_target
+
+
+def test_a_warm_page_draws_nothing_again(tmp_path, monkeypatch):
+    """Sketches are kept per mechanism text and actuators: the second page draws none,
+    and is the same page; without the cache every sketch is drawn."""
+    import gapoc.sketch as sketch
+
+    monkeypatch.setenv("GAPOC_CACHE", str(tmp_path / "cache"))
+    catalogue = synthesize("3T0R", max_joints=3, jobs=1)
+    catalogue.write(tmp_path / "cold", jobs=1)
+    assert any((tmp_path / "cache").glob("sketches-*.pickle"))
+    drawn = []
+    original = sketch.sketch_svg
+    monkeypatch.setattr(sketch, "sketch_svg",
+                        lambda *args, **kw: drawn.append(1) or original(*args, **kw))
+    catalogue.write(tmp_path / "warm", jobs=1)
+    assert drawn == [] and folder_bytes(tmp_path / "cold") == folder_bytes(tmp_path / "warm")
+    catalogue.write(tmp_path / "uncached", jobs=1, cache=False)
+    assert len(drawn) == len(catalogue.rows) > 0
+    assert folder_bytes(tmp_path / "uncached") == folder_bytes(tmp_path / "cold")
 
 
 def test_the_task_cache_is_dropped_when_the_code_changes(tmp_path, monkeypatch):
