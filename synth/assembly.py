@@ -270,13 +270,12 @@ def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mecha
     """A generic instance with one leg per pattern.
 
     ``assembly`` is a :class:`gapoc.synth.mixed.MixedAssembly` (None:
-    general, no relation between the legs): every rotation class of every
-    leg ∥ or ⊥ one common direction d, every concurrent group through one
-    common point o.  Built as :func:`build_parallel_mechanism` builds, on
+    general, no relation between the legs): each leg's classes ∥ or ⊥ one
+    common direction d, its concurrent groups through one common point o.  Built as :func:`build_parallel_mechanism` builds, on
     :func:`gapoc.synth.mixed.mixed_structure_value`.  Returns None when the
     conditions cannot be met.
     """
     from .mixed import MixedAssembly, mixed_structure_value
 
-    structure = mixed_structure_value(patterns, assembly or MixedAssembly("general"))
+    structure = mixed_structure_value(patterns, assembly or MixedAssembly())
     return _build(structure, seed, name, expected)

@@ -18,17 +18,29 @@ assembly (its ``leg_classes`` column says how many branch types each class
 has); the tests build such substitutes and check that they give the same
 answer.
 
-Assembly of mixed legs (:class:`MixedAssembly`), weakest first: ``general``
-(no relation between legs); every rotation class of every leg ``normal``
-(⊥) or ``parallel`` (∥) to one common direction d; every concurrent group
-of every leg through one common point o (``common``).  The conditions are
-uniform over the legs because legs of different structures have no axes in
-common to name one by one; ``parallel`` needs legs with at most one
-rotation class, ``common`` legs with at most one concurrent group.
+Assembly of mixed legs (:class:`MixedAssembly`): the symmetric search's
+vocabulary (:mod:`gapoc.synth.assembly`) applied leg by leg against one
+common direction d and one common point o.  Each leg's addressable classes
+(its rotation classes; P directions and Pa pivots too when the target has
+fewer than three translations) are each general, ⊥ d or ∥ d, and each of its
+concurrent groups passes through o or not (:func:`leg_options`, which
+leaves out choices that would give the leg a relation of its own: two
+classes ∥ d, a class ∥ d with one ⊥ d, three ⊥ d, two groups through o).
+A combination whose conditions say nothing (one leg ∥ d alone, two legs
+each ⊥ d, one leg through o: :func:`states_only_relations`) is the
+combination without them, and legs of one branch type take their choices
+in order (swapping them gives the same mechanism).  Options are tried
+weakest first; :func:`is_weaker_mixed` skips those every instance of which
+is an instance of an accepted one, and minimality by geometry
+(:mod:`gapoc.synth.minimality`) the rest.
 
-A multiset is dropped before any instance is built when the dimension
-bound rules it out: the intersection of subspaces of dimensions ``d_i`` in a
-6-dimensional space has dimension at least ``Σ d_i − 6 (n − 1)``.
+Pruned by the intersection rules (:mod:`gapoc.synth.mixed_rules`): before
+any instance is built, a multiset is dropped when the dimension bound rules
+it out (the intersection of subspaces of dimensions ``d_i`` in a
+6-dimensional space has dimension at least ``Σ d_i − 6 (n − 1)``), and leg
+by leg an option is dropped when the intersection of the legs' rotation
+sets has fewer than ``b`` dimensions or that of their independent
+translations fewer than ``a``.
 
 Examples
 --------
@@ -46,14 +58,17 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from itertools import combinations_with_replacement
+from itertools import combinations_with_replacement, product
 from typing import NamedTuple
 
+from gapoc.errors import GapocError
 from gapoc.notation import Structure, format_structure
+from gapoc.structure import SYMBOL
 from gapoc.structure import Assembly as Condition
 from gapoc.structure import merge_conditions
 
-from .assembly import CONDITION_RANK, AssemblyChoice, condition_text, is_weaker, rotation_classes
+from .assembly import (CONDITION_RANK, DIRECTION_CONDITIONS, AssemblyChoice, condition_text,
+                       direction_classes, rotation_classes)
 from .patterns import axis_numbers, parse_key
 
 __all__ = ["PocClass", "poc_class", "class_members", "class_multisets", "mixed_leg_sets",
@@ -143,64 +158,248 @@ def mixed_leg_sets(records, keys, n: int, a: int, b: int) -> tuple[list, int]:
 
 @dataclass(frozen=True)
 class MixedAssembly:
-    """One uniform choice for legs of different patterns (see the module docstring).
+    """One assembly of legs of different patterns (see the module docstring).
 
-    ``direction``: general, normal or parallel; ``centre``: general or common.
+    ``legs``: one :class:`~gapoc.synth.assembly.AssemblyChoice` per leg, its
+    classes against the one common direction d (``general``, ``normal``: ⊥ d,
+    ``parallel``: ∥ d) and its concurrent groups against the one common point
+    o (``general``, ``common``: through o).  ``()`` is the general assembly.
     :func:`leg_conditions` gives the assembly conditions it states on each leg.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")]
+    >>> both = MixedAssembly.uniform(legs, "parallel")
+    >>> both.is_general, both.text, MixedAssembly().is_general
+    (False, '0∥|1∥', True)
     """
 
-    direction: str = "general"
-    centre: str = "general"
+    legs: tuple = ()
+
+    @classmethod
+    def uniform(cls, patterns, direction: str = "general", centre: str = "general",
+                prismatic: bool = False) -> "MixedAssembly":
+        """Every addressable class of every leg ``direction``, every group ``centre``."""
+        return cls(tuple(AssemblyChoice(
+            tuple((c, direction) for c in _addressable(p, prismatic)),
+            tuple((g, centre) for g in range(len(p.concurrent)))) for p in patterns))
+
+    def leg(self, index: int) -> AssemblyChoice:
+        """The choice of leg ``index`` (general when none is stored)."""
+        return self.legs[index] if index < len(self.legs) else AssemblyChoice((), ())
 
     @property
     def is_general(self) -> bool:
-        return self.direction == "general" and self.centre == "general"
+        return all(choice.is_general for choice in self.legs)
+
+    @property
+    def text(self) -> str:
+        """A compact key of the choice (seeds instances): ``class∥|class⊥,group@``."""
+        def one(choice):
+            return ",".join([f"{c}{_MARK[x]}" for c, x in choice.directions if x != "general"]
+                            + [f"{g}@" for g, x in choice.centres if x == "common"])
+        return "|".join(one(c) for c in self.legs) if not self.is_general else ""
 
 
-def mixed_assembly_options(patterns) -> list[MixedAssembly]:
-    """The uniform conditions that apply to these legs, weakest first.
+_MARK = {"normal": "⊥", "parallel": "∥"}
+
+
+def _addressable(pattern, prismatic: bool) -> list:
+    """The classes an assembly condition can address (P, Pa too with ``prismatic``)."""
+    return direction_classes(pattern) if prismatic else rotation_classes(pattern)
+
+
+def leg_options(pattern, prismatic: bool = False) -> list[AssemblyChoice]:
+    """One leg's conditions against the one common d and o, weakest first.
+
+    The symmetric vocabulary (each addressable class general, ⊥ d or ∥ d;
+    each concurrent group through o or not) less the choices that would give
+    the leg a relation its pattern does not have, or state one it has:
+
+    * at most one class ∥ d (two would be parallel), and then no class ⊥ d
+      (it would be ⊥ the ∥ class: a new right angle, or one the pattern
+      already has, which the choice without it states as well);
+    * at most two classes ⊥ d (three would be coplanar);
+    * at most one concurrent group through o (two would share a centre).
 
     >>> from gapoc.synth.patterns import parse_key
-    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.P.P|0.1.2|||")]
-    >>> [(a.direction, a.centre) for a in mixed_assembly_options(legs)]
-    [('general', 'general'), ('normal', 'general'), ('parallel', 'general')]
+    >>> [c.directions for c in leg_options(parse_key("R.R.R.P|0.0.0.1|||"))]
+    [((0, 'general'),), ((0, 'normal'),), ((0, 'parallel'),)]
+    >>> len(leg_options(parse_key("R.P.R.R|0.1.2.2|||"), prismatic=True))   # 3 classes
+    10
     """
-    classes = [len(rotation_classes(p)) for p in patterns]
-    groups = [len(p.concurrent) for p in patterns]
-    directions = ["general"] + (["normal"] if any(classes) else []) \
-        + (["parallel"] if any(classes) and max(classes) == 1 else [])
-    centres = ["general"] + (["common"] if any(groups) and max(groups) == 1 else [])
-    options = [MixedAssembly(d, c) for d in directions for c in centres]
-    return sorted(options, key=lambda a: CONDITION_RANK[a.direction] + CONDITION_RANK[a.centre])
+    classes = _addressable(pattern, prismatic)
+    groups = range(len(pattern.concurrent))
+    out = []
+    for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes)):
+        parallel, normal = dirs.count("parallel"), dirs.count("normal")
+        if parallel > 1 or (parallel and normal) or normal > 2:
+            continue
+        for cents in product(("general", "common"), repeat=len(groups)):
+            if cents.count("common") > 1:
+                continue
+            out.append(AssemblyChoice(tuple(zip(classes, dirs)), tuple(zip(groups, cents))))
+    return sorted(out, key=_rank)
+
+
+def _rank(choice) -> int:
+    return sum(CONDITION_RANK[c] for _, c in choice.directions + choice.centres)
+
+
+def _direction_weight(choice) -> int:
+    """How much of d a leg's conditions fix: 2 (a class ∥ d, or two ⊥ d), 1 or 0."""
+    conditions = [c for _, c in choice.directions]
+    return 2 if "parallel" in conditions or conditions.count("normal") >= 2 else \
+        conditions.count("normal")
+
+
+def _through(choice) -> bool:
+    return any(c == "common" for _, c in choice.centres)
+
+
+def states_only_relations(choices) -> bool:
+    """Whether every condition of the leg choices says something about the legs.
+
+    d is a free direction (two parameters): conditions that fix no more than
+    that (one class ∥ d, two classes ⊥ d, one class ⊥ d in each of two legs)
+    can always be met and say nothing; o is a free point: one leg through it
+    says nothing.  A choice with such a part is the choice without it (the
+    general one when nothing else is stated) and is not an option of its own.
+
+    >>> from gapoc.synth.assembly import AssemblyChoice as A
+    >>> states_only_relations([A(((0, "parallel"),), ()), A(((0, "general"),), ())])
+    False
+    >>> states_only_relations([A(((0, "parallel"),), ()), A(((0, "normal"),), ())])
+    True
+    >>> states_only_relations([A(((0, "general"),), ())] * 2)
+    True
+    """
+    weight = sum(_direction_weight(c) for c in choices)
+    through = sum(_through(c) for c in choices)
+    return (weight == 0 or weight >= 3) and (through == 0 or through >= 2)
+
+
+def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
+                           same=None, counts=None) -> list[MixedAssembly]:
+    """Every assembly of the per-leg vocabulary for these legs, weakest first.
+
+    Each leg takes one of its :func:`leg_options` (its own conditions
+    against the one common d and o); the general assembly comes first.
+    Choices with a condition that says nothing (:func:`states_only_relations`)
+    are left out, and legs of one branch type (``same``: a key per leg) take
+    their choices in order, since swapping them gives the same mechanism.
+    ``screen`` (:class:`gapoc.synth.mixed_rules.IntersectionScreen`) drops,
+    leg by leg, the choices that Yang's intersection rules show cannot give
+    the target.  ``counts`` (a dict) receives ``options_vocabulary`` (every
+    combination of leg options), ``options_pruned`` (dropped by the rules)
+    and ``options`` (returned).
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> from gapoc.synth.mixed_rules import IntersectionScreen
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.P.P|0.1.2|||")]
+    >>> [o.text for o in mixed_assembly_options(legs)]      # one leg alone says nothing
+    ['']
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")] * 2
+    >>> counts = {}
+    >>> [o.text for o in mixed_assembly_options(legs, counts=counts)][:3], counts
+    (['', '0∥|1⊥||', '0∥||0⊥|'], {'options_vocabulary': 81, 'options_pruned': 0, 'options': 67})
+    >>> screen = IntersectionScreen(legs, [(4, 1, 3, 3)] * 4, 3, 1, seed=1)     # 3T1R
+    >>> [o.text for o in mixed_assembly_options(legs, screen=screen, counts=counts)], counts
+    (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1})
+    """
+    per_leg = [leg_options(p, prismatic) for p in patterns]
+    same = list(same) if same is not None else list(range(len(patterns)))
+    found, pruned = [], [0]
+
+    def walk(index, chosen, state, floor):
+        if index == len(per_leg):
+            if states_only_relations(chosen):
+                found.append(tuple(chosen))
+            return
+        start = floor if index and same[index] == same[index - 1] else 0
+        for k in range(start, len(per_leg[index])):
+            choice = per_leg[index][k]
+            if screen is not None:
+                after = screen.extend(state, index, choice)
+                if after is None:
+                    pruned[0] += 1
+                    continue
+            else:
+                after = state
+            walk(index + 1, chosen + [choice], after, k)
+
+    walk(0, [], screen.start() if screen is not None else None, 0)
+    options = [MixedAssembly(c) for c in found]
+    options.sort(key=lambda o: (sum(_rank(c) for c in o.legs), o.text))
+    if counts is not None:
+        total = 1
+        for options_of_leg in per_leg:
+            total *= len(options_of_leg)
+        counts.update({"options_vocabulary": total, "options_pruned": pruned[0],
+                       "options": len(options)})
+    return options
 
 
 def is_weaker_mixed(a: MixedAssembly, b: MixedAssembly) -> bool:
-    """Whether ``a`` asks strictly less than ``b`` (:func:`~gapoc.synth.assembly.is_weaker`
-    on their one direction condition and one centre condition)."""
-    def as_assembly(m):
-        return AssemblyChoice(((0, m.direction),), ((0, m.centre),))
+    """Whether ``a`` asks strictly less than ``b``: every instance of ``b`` is one of ``a``.
 
-    return is_weaker(as_assembly(a), as_assembly(b))
+    With one common d this holds when ``a`` states a part of ``b``'s
+    conditions (the others general), or when every condition of ``b`` is ∥ d
+    and ``a`` asks ⊥ of some of those classes (they are ⊥ any direction ⊥ d).
+    A ⊥ is not weaker than a ∥ in general: ``1⊥d | 1∥d`` (the axes ⊥) is no
+    case of ``1∥d | 1∥d`` (the axes ∥).  Other pairs are left to the geometry
+    (:mod:`gapoc.synth.minimality`).
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||")] * 3
+    >>> normal, parallel = (MixedAssembly.uniform(legs, x) for x in ("normal", "parallel"))
+    >>> is_weaker_mixed(normal, parallel), is_weaker_mixed(parallel, normal)
+    (True, False)
+    >>> A = AssemblyChoice
+    >>> mixed = MixedAssembly((A(((0, "normal"),), ()),) + parallel.legs[1:])
+    >>> is_weaker_mixed(mixed, parallel), is_weaker_mixed(MixedAssembly(), mixed)
+    (False, True)
+    """
+    n = max(len(a.legs), len(b.legs))
+    pairs = [(x, y) for i in range(n) for x, y in _aligned(a.leg(i), b.leg(i))]
+    if all(x == y for x, y in pairs):
+        return False
+    if all(x == y or x == "general" for x, y in pairs):
+        return True
+    # b: only ∥ d (and centres); a: only ⊥ some of those classes (and a part of the centres)
+    return all(y != "normal" and x != "parallel" for x, y in pairs) and \
+        all(x in ("general", y) or (x == "normal" and y == "parallel") for x, y in pairs)
+
+
+def _aligned(x: AssemblyChoice, y: AssemblyChoice):
+    """``(condition in x, condition in y)`` for every class and group either names."""
+    out = []
+    for mine, theirs in ((x.directions, y.directions), (x.centres, y.centres)):
+        one, two = dict(mine), dict(theirs)
+        out += [(one.get(k, "general"), two.get(k, "general")) for k in sorted(set(one) | set(two))]
+    return out
 
 
 def leg_conditions(pattern, assembly: MixedAssembly, leg: int = 0) -> list[Condition]:
     """The conditions of one leg (index ``leg``) as the notation's assembly conditions.
 
     >>> from gapoc.synth.patterns import parse_key
+    >>> leg = parse_key("P.R.R.R|0.1.1.1|||")
     >>> [(c.kind, c.axes, c.target) for c in
-    ...  leg_conditions(parse_key("P.R.R.R|0.1.1.1|||"), MixedAssembly("parallel"))]
+    ...  leg_conditions(leg, MixedAssembly.uniform([leg], "parallel"))]
     [('parallel', (2,), 'd')]
     """
     numbers = axis_numbers(pattern)
+    choice = assembly.leg(leg) if assembly is not None else AssemblyChoice((), ())
     out = []
-    if assembly.direction != "general":
-        kind = "parallel" if assembly.direction == "parallel" else "perpendicular"
-        for c in rotation_classes(pattern):
+    for c, condition in choice.directions:
+        if condition != "general":
+            kind = "parallel" if condition == "parallel" else "perpendicular"
             out.append(Condition(kind, "d", (numbers[pattern.classes.index(c)],),
                                  branches=(leg,)))
-    if assembly.centre == "common":
-        for group in pattern.concurrent:
-            out.append(Condition("through", "o", tuple(numbers[a] for a in group),
+    for g, condition in choice.centres:
+        if condition == "common":
+            out.append(Condition("through", "o",
+                                 tuple(numbers[a] for a in pattern.concurrent[g]),
                                  branches=(leg,)))
     return out
 
@@ -210,7 +409,7 @@ def mixed_structure(patterns, assembly: MixedAssembly) -> str:
 
     >>> from gapoc.synth.patterns import parse_key
     >>> legs = [parse_key("R.R.R.P|0.0.0.1|||")] * 2 + [parse_key("P.R.R.R|0.1.1.1|||")]
-    >>> mixed_structure(legs, MixedAssembly("parallel"))
+    >>> mixed_structure(legs, MixedAssembly.uniform(legs, "parallel"))
     '2-{-R∥R∥R-P-; 1∥d}+{-P-R∥R∥R-; 2∥d}'
     """
     return format_structure(mixed_structure_value(patterns, assembly))
@@ -222,30 +421,67 @@ def mixed_structure_value(patterns, assembly: MixedAssembly) -> Structure:
 
     >>> from gapoc.synth.patterns import parse_key
     >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.P.P|0.1.2|||")]
-    >>> mixed_structure_value(legs, MixedAssembly("normal")).assembly
+    >>> mixed_structure_value(legs, MixedAssembly.uniform(legs, "normal")).assembly
     (Assembly(kind='perpendicular', target='d', axes=(1,), every=False, branches=(0,)),)
     """
+    _check_assembly(patterns, assembly)
     legs = tuple(pattern.as_branch() for pattern in patterns)
     conditions = [condition for b, pattern in enumerate(patterns)
                   for condition in leg_conditions(pattern, assembly, b)]
     return Structure(legs, merge_conditions(conditions, len(legs)))
 
 
+def _check_assembly(patterns, assembly):
+    """Refuse an assembly that does not fit the legs, naming what is wrong."""
+    if assembly is None or not assembly.legs:
+        return
+    if len(assembly.legs) != len(patterns):
+        raise GapocError(f"assembly: {len(assembly.legs)} leg choices for {len(patterns)} legs")
+    for b, (pattern, choice) in enumerate(zip(patterns, assembly.legs)):
+        classes, groups = set(pattern.classes), range(len(pattern.concurrent))
+        for c, condition in choice.directions:
+            if c not in classes or condition not in DIRECTION_CONDITIONS:
+                raise GapocError(f"assembly, leg {b + 1}: class {c!r} with condition "
+                                 f"{condition!r}; the leg has classes {sorted(classes)}, "
+                                 f"conditions are {', '.join(DIRECTION_CONDITIONS)}")
+        for g, condition in choice.centres:
+            if g not in groups or condition not in ("general", "common"):
+                raise GapocError(f"assembly, leg {b + 1}: concurrent group {g!r} with "
+                                 f"condition {condition!r}; the leg has {len(groups)} "
+                                 f"group(s), conditions are general, common")
+
+
 def mixed_assembly_symbols(patterns, assembly: MixedAssembly) -> str:
     """The conditions leg by leg, ``" | "`` between legs: ``1∥d | 1∥d | 2∥d``; empty if general."""
-    if assembly.is_general:
+    if assembly is None or assembly.is_general:
         return ""
-    return " | ".join(", ".join(condition_text(c) for c in leg_conditions(p, assembly)) or "-"
-                      for p in patterns)
+    return " | ".join(", ".join(condition_text(c) for c in leg_conditions(p, assembly, b))
+                      or "-" for b, p in enumerate(patterns))
 
 
-def mixed_assembly_words(assembly: MixedAssembly) -> str:
-    """The conditions in words; ``general`` when there are none."""
-    parts = []
-    if assembly.direction != "general":
-        relation = "∥" if assembly.direction == "parallel" else "⊥"
-        parts.append(f"every rotation axis (R, H) of every leg {relation} one common "
-                     f"direction d")
-    if assembly.centre == "common":
-        parts.append("every concurrent group of every leg through one common point o")
-    return "; ".join(parts) if parts else "general: no relation between branches"
+def mixed_assembly_words(patterns, assembly: MixedAssembly) -> str:
+    """The conditions in words, leg by leg; ``general`` when there are none.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")]
+    >>> mixed_assembly_words(legs, MixedAssembly.uniform(legs, "parallel"))
+    'leg 1: axis 1 (R) ∥ d; leg 2: axis 2 (R) ∥ d (one common direction d)'
+    """
+    if assembly is None or assembly.is_general:
+        return "general: no relation between branches"
+    parts, kinds = [], set()
+    for b, pattern in enumerate(patterns):
+        numbers = axis_numbers(pattern)
+        words = []
+        for c in leg_conditions(pattern, assembly, b):
+            kinds.add(c.target)
+            if c.kind == "through":
+                words.append(f"axes {','.join(map(str, c.axes))} through o")
+            else:
+                kind = pattern.kinds[numbers.index(c.axes[0])]
+                words.append(f"axis {c.axes[0]} ({kind}) {SYMBOL[c.kind]} d")
+        if words:
+            parts.append(f"leg {b + 1}: {', '.join(words)}")
+    common = [w for name, w in (("d", "one common direction d"), ("o", "one common point o"))
+              if name in kinds]
+    return "; ".join(parts) + f" ({' and '.join(common)})"

@@ -101,7 +101,9 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
 
     ``directions`` maps a class to ``"normal"``/``"parallel"``/``"general"``,
     ``centres`` a concurrent-group index to ``"common"``/``"general"``;
-    ``shared``: the conditioned classes share one common direction.  The
+    ``shared``: the conditioned classes share one common direction (a mixed
+    row), so ∥ d does not imply the ⊥ atom (a class ⊥ d and one ∥ d are ⊥
+    each other, two ∥ d are parallel: neither is a case of the other).  The
     coaxial mark of a C is dropped: an R and a P parallel to it are a C.
 
     >>> from gapoc.synth.patterns import parse_key
@@ -125,8 +127,9 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
     conditioned = []
     for i, c in enumerate(classes):
         condition = directions.get(c, "general")
-        if condition in ("normal", "parallel"):
+        if condition == "normal" or (condition == "parallel" and not shared):
             assembly.add(("normal", i))
+        if condition in ("normal", "parallel"):
             conditioned.append(i)
         if condition == "parallel":
             assembly.add(("parallel", i))
@@ -210,17 +213,13 @@ def _normal_leg(word, leg, assembly):
 def mechanism_legs(patterns, assembly) -> list:
     """The writing of every leg of a row: ``patterns`` one per leg, ``assembly`` an
     :class:`~gapoc.synth.assembly.AssemblyChoice` (symmetric row, a direction per class)
-    or a :class:`~gapoc.synth.mixed.MixedAssembly` (one direction for every rotation
-    class of every leg)."""
+    or a :class:`~gapoc.synth.mixed.MixedAssembly` (each leg's classes against one
+    common direction)."""
     if isinstance(assembly, AssemblyChoice):
         directions, centres = dict(assembly.directions), dict(assembly.centres)
         return [leg_writing(p, directions, centres) for p in patterns]
-    legs = []
-    for p in patterns:
-        directions = {c: assembly.direction for c in rotation_classes(p)}
-        centres = {g: assembly.centre for g in range(len(p.concurrent))}
-        legs.append(leg_writing(p, directions, centres, shared=True))
-    return legs
+    return [leg_writing(p, dict(assembly.leg(i).directions), dict(assembly.leg(i).centres),
+                        shared=True) for i, p in enumerate(patterns)]
 
 
 def mechanism_key(legs) -> tuple:

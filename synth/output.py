@@ -164,7 +164,12 @@ def summary_table(result, limit: int = 25) -> str:
     if "mixed_classes" in c:
         lines.append(f"  mixed: {c['mixed_classes']} POC classes of legs, "
                      f"{c['mixed_leg_sets']} class multisets tried, "
-                     f"{c['mixed_accepted']} give the target")
+                     f"{c.get('mixed_options_vocabulary', 0)} assemblies in the vocabulary, "
+                     f"{c.get('mixed_options', 0)} left by the intersection rules, "
+                     f"{c.get('mixed_options_evaluated', 0)} built, "
+                     f"{c['mixed_accepted']} give the target"
+                     + (f"; {c['mixed_rule_disagreements']} accepted ones the rules drop"
+                        if "mixed_rule_disagreements" in c else ""))
     if result.rows:
         width = max(len(r["structure"]) for r in result.rows[:limit])
         lines.append(f"  {'id':<10} {'structure':<{width}}  dof  κ   known")

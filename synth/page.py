@@ -68,6 +68,8 @@ STAGES = (("enumerated", "branch patterns enumerated"), ("kept", "branch pattern
           ("rejected_by_verification", "rejected by finite motion"),
           ("mixed_classes", "POC classes of legs (mixed)"),
           ("mixed_leg_sets", "class multisets tried (mixed)"),
+          ("mixed_options", "assemblies left by the intersection rules (mixed)"),
+          ("mixed_options_evaluated", "assemblies built (mixed)"),
           ("rows_before_normal_form", "verified rows before the normal form"),
           ("twin_rows", "other writings of one chain (in variants)"),
           ("special_cases", "special cases listed under their family"),

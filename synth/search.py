@@ -55,6 +55,7 @@ from .task_cache import TaskCache, cached_results
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
            "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
+           "mixed_pruning_disagreements",
            "AssemblyTask", "MixedTask", "VerifyTask", "CSV_FIELDS"]
 
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
@@ -75,13 +76,19 @@ class AssemblyTask(NamedTuple):
 
 
 class MixedTask(NamedTuple):
-    """One mixed leg set to assemble (one key per leg) and the legs' POC numbers."""
+    """One mixed leg set to assemble (one key per leg) and the legs' POC numbers.
+
+    ``prune``: drop the options Yang's intersection rules rule out before
+    building them (:mod:`gapoc.synth.mixed_rules`); False builds every option
+    of the vocabulary (the check mode).
+    """
 
     keys: tuple
     a: int
     b: int
     allow_idle: bool
     expected: tuple
+    prune: bool = True
 
 
 class VerifyTask(NamedTuple):
@@ -305,23 +312,42 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
 def _mixed_seed(keys, assembly=None, salt=0):
     text = "+".join(keys)
     if assembly is not None and not assembly.is_general:
-        text += f"#{assembly.direction}/{assembly.centre}"
+        text += f"#{assembly.text}"
     return instance_seed(text, salt)
 
 
-def evaluate_mixed(task: MixedTask) -> tuple[tuple, list]:
-    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``,
-    minimal by geometry as in :func:`evaluate_assemblies`."""
-    keys, a, b, allow_idle, expected = task
+def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
+    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...], counts)``.
+
+    The options are the per-leg vocabulary (:func:`~gapoc.synth.mixed.mixed_assembly_options`;
+    P and Pa classes too when the target has fewer than three translations),
+    less those Yang's intersection rules rule out (unless ``task.prune`` is
+    False), minimal by geometry as in :func:`evaluate_assemblies`.  ``counts``:
+    ``options_vocabulary``, ``options_pruned``, ``options`` (left) and
+    ``options_evaluated`` (with an instance built).
+
+    >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2           # 3T1R, 4 legs
+    >>> _, accepted, counts = evaluate_mixed(MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4))
+    >>> [o.text for o in accepted], counts
+    (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1, \
+'options_evaluated': 1})
+    """
+    from .mixed_rules import IntersectionScreen
+
+    keys, a, b, allow_idle, expected, prune = task
     patterns = [parse_key(k) for k in keys]
+    screen = IntersectionScreen(patterns, expected, a, b, _mixed_seed(keys)) if prune else None
+    counts = {}
+    options = mixed_assembly_options(patterns, prismatic=a < 3, screen=screen, same=keys,
+                                     counts=counts)
 
     def build(option):
         return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
                                                   expected, assembly=option)
 
-    accepted, _ = _minimal_assemblies(mixed_assembly_options(patterns), build, is_weaker_mixed,
-                                      a, b, allow_idle)
-    return keys, accepted
+    accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle)
+    counts["options_evaluated"] = evaluated
+    return keys, accepted, counts
 
 
 def _build_candidate(key, assembly, n, expected):
@@ -370,7 +396,8 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
         if mixed else structure_text(pattern),
         "branch_poc": " | ".join(br["poc"] for br in report["branches"])
         if mixed else report["branches"][0]["poc"],
-        "assembly": mixed_assembly_words(assembly) if mixed else assembly_words(pattern, assembly),
+        "assembly": mixed_assembly_words(patterns, assembly) if mixed
+        else assembly_words(pattern, assembly),
         "assembly_symbols": mixed_assembly_symbols(patterns, assembly) if mixed
         else assembly_text(pattern, assembly),
         "platform_poc": platform["poc"],
@@ -394,17 +421,53 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     return row, mechanism
 
 
-def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
-    """Accepted mixed leg sets (one per class multiset, general assembly) and the counts."""
+def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=False):
+    """Accepted mixed leg sets (every class multiset, every minimal option) and the counts.
+
+    With ``check_rules`` every option of the vocabulary is built (no pruning)
+    and ``mixed_rule_disagreements`` counts the accepted options that the
+    intersection rules would have dropped (:func:`mixed_pruning_disagreements`).
+    """
     leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
     described = dict(leg_sets)
-    tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys))
-             for keys, _ in leg_sets]
+    tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys),
+                       not check_rules) for keys, _ in leg_sets]
     results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
-    accepted = [(keys, option) for chunk in results for keys, options in chunk
-                for option in options]
-    return accepted, described, {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
-                                 "mixed_accepted": len(accepted)}
+    evaluated = [result for chunk in results for result in chunk]
+    accepted = [(keys, option) for keys, options, _ in evaluated for option in options]
+    counts = {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
+              "mixed_accepted": len(accepted)}
+    for name in ("options_vocabulary", "options_pruned", "options", "options_evaluated"):
+        counts[f"mixed_{name}"] = sum(c[name] for _, _, c in evaluated)
+    counts["mixed_leg_sets_without_options"] = sum(1 for _, _, c in evaluated if not c["options"])
+    if check_rules:
+        expected = {task.keys: task.expected for task in tasks}
+        counts["mixed_rule_disagreements"] = len(mixed_pruning_disagreements(
+            accepted, expected, a, b))
+    return accepted, described, counts
+
+
+def mixed_pruning_disagreements(accepted, expected, a: int, b: int) -> list:
+    """The accepted ``(keys, MixedAssembly)`` that the intersection rules would drop.
+
+    ``expected``: ``{keys: the legs' POC numbers}``.  Empty when the pruning
+    of :func:`evaluate_mixed` loses nothing the engine accepts.
+
+    >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
+    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, prune=False)
+    >>> _, accepted, counts = evaluate_mixed(task)
+    >>> mixed_pruning_disagreements([(keys, o) for o in accepted], {keys: task.expected}, 3, 1)
+    []
+    """
+    from .mixed_rules import IntersectionScreen
+
+    out = []
+    for keys, option in accepted:
+        screen = IntersectionScreen([parse_key(k) for k in keys], expected[keys], a, b,
+                                    _mixed_seed(keys))
+        if not screen.allows(option):
+            out.append((keys, option))
+    return out
 
 
 def branch_candidates(library, a: int, b: int) -> list[str]:
@@ -425,8 +488,11 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     """Run the whole synthesis for one target (see the module docstring).
 
     With ``mixed``, also mechanisms whose legs have different POC sets: one
-    representative mechanism per multiset of POC classes and minimal uniform
-    assembly (:mod:`gapoc.synth.mixed`).  The branch library is built for
+    representative mechanism per multiset of POC classes and minimal assembly
+    of the per-leg vocabulary, pruned by Yang's intersection rules
+    (:mod:`gapoc.synth.mixed`, :mod:`gapoc.synth.mixed_rules`); with
+    ``check_rules`` every mixed option is built and the accepted ones the
+    rules would drop are counted (``mixed_rule_disagreements``).  The branch library is built for
     this target (rules first, :mod:`gapoc.synth.library`; the engine on
     every pattern with ``check_rules``) unless ``library`` is given, built
     with the same options for a set of targets that includes this one.
@@ -482,7 +548,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                              label="mixed", progress=progress)
 
         mixed_sets, leg_classes, mixed_counts = _mixed_candidates(library, candidates, n, a, b,
-                                                                  allow_idle, run)
+                                                                  allow_idle, run, check_rules)
         for keys, option in mixed_sets:
             accepted.append((keys, option))
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,

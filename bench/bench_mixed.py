@@ -1,0 +1,84 @@
+"""Mixed synthesis (``--mixed``) at one max-joints: counts and times per target.
+
+Each target runs in a fresh private cache (cold), ``jobs`` workers, and the
+table row gives the class multisets, leg sets, the options of the per-leg
+vocabulary, those left by Yang's intersection rules, those built, the mixed
+candidates accepted, the mixed rows verified / rejected by finite motion,
+the wall time of the mixed stage and of the whole run, and the load average.
+
+    python bench/bench_mixed.py --max-joints 4 --target 3T0R --target "3T1R:4" ...
+
+``3T1R:4`` is 3T1R with 4 legs.  ``--check`` builds every option (no
+pruning) and reports the accepted options the rules would drop.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run_one(target, branches, max_joints, jobs, check):
+    from gapoc.synth.search import synthesize
+
+    started = time.perf_counter()
+    result = synthesize(target, branches=branches, max_joints=max_joints, mixed=True, jobs=jobs,
+                        check_rules=check)
+    total = time.perf_counter() - started
+    c = result.counts
+    mixed_rows = [r for r in result.rows if isinstance(r["_key"], tuple)]
+    mixed_rejected = [r for r in result.rejected if isinstance(r["_key"], tuple)]
+    return {"target": target + (f" ({branches} legs)" if branches else ""),
+            "classes": c["mixed_classes"], "multisets": c["mixed_leg_sets"],
+            "leg_sets_with_options": c["mixed_leg_sets"] - c["mixed_leg_sets_without_options"],
+            "vocabulary": c["mixed_options_vocabulary"], "pruned": c["mixed_options_pruned"],
+            "options": c["mixed_options"], "built": c["mixed_options_evaluated"],
+            "accepted": c["mixed_accepted"], "mixed_rows": len(mixed_rows),
+            "mixed_rejected": len(mixed_rejected),
+            "disagreements": c.get("mixed_rule_disagreements", ""),
+            "rows": len(result.rows), "mixed_s": round(result.seconds["mixed"], 1),
+            "verification_s": round(result.seconds["verification"], 1),
+            "total_s": round(total, 1)}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--target", action="append", required=True)
+    parser.add_argument("--max-joints", type=int, default=4)
+    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--check", action="store_true")
+    parser.add_argument("--one", help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    if args.one:
+        target, _, legs = args.one.partition(":")
+        print(json.dumps(run_one(target, int(legs) if legs else None, args.max_joints,
+                                 args.jobs, args.check)))
+        return
+    print("| target | classes | multisets | with options | vocabulary | pruned | left | built "
+          "| accepted | mixed rows | rejected | mixed s | verification s | total s | load |")
+    print("| --- " * 15 + "|")
+    for target in args.target:
+        with tempfile.TemporaryDirectory(prefix="gapoc-bench-mixed-") as cache:
+            env = dict(os.environ, GAPOC_CACHE=cache)
+            before = os.getloadavg()[0]
+            out = subprocess.run([sys.executable, __file__, "--one", target, "--max-joints",
+                                  str(args.max_joints), "--jobs", str(args.jobs)]
+                                 + (["--check"] if args.check else []) + ["--target", target],
+                                 env=env, capture_output=True, text=True, check=True)
+            after = os.getloadavg()[0]
+            r = json.loads(out.stdout.strip().splitlines()[-1])
+            print(f"| {r['target']} | {r['classes']} | {r['multisets']} | "
+                  f"{r['leg_sets_with_options']} | {r['vocabulary']} | {r['pruned']} | "
+                  f"{r['options']} | {r['built']} | {r['accepted']} | {r['mixed_rows']} | "
+                  f"{r['mixed_rejected']} | {r['mixed_s']} | {r['verification_s']} | "
+                  f"{r['total_s']} | {before:.1f} → {after:.1f} |"
+                  + (f" disagreements {r['disagreements']}" if args.check else ""), flush=True)
+
+
+if __name__ == "__main__":
+    main()
