@@ -72,6 +72,7 @@ from .assembly import (CONDITION_RANK, DIRECTION_CONDITIONS, AssemblyChoice, con
 from .patterns import axis_numbers, parse_key
 
 __all__ = ["PocClass", "poc_class", "class_members", "class_multisets", "mixed_leg_sets",
+           "leg_options", "named_classes", "states_only_relations",
            "leg_classes_text", "MixedAssembly", "mixed_assembly_options", "is_weaker_mixed",
            "leg_conditions", "mixed_structure", "mixed_structure_value", "mixed_assembly_symbols",
            "mixed_assembly_words"]
@@ -139,7 +140,11 @@ def leg_classes_text(combo, members) -> str:
 
 
 def mixed_leg_sets(records, keys, n: int, a: int, b: int) -> tuple[list, int]:
-    """Representative leg sets of every class multiset that the dimension bound allows.
+    """Representative leg sets of every class multiset that the dimension bounds allow.
+
+    The platform's motion (dimension ``a + b``) is at least ``Σ dim_i − 6 (n − 1)``
+    dimensional, and its independent translations (exactly ``∩ T_i``, ``a`` of
+    them) at least ``Σ t_i − 3 (n − 1)``, whatever the assembly.
 
     Returns ``([(leg keys, leg classes text)], number of classes)``; the legs
     of a set are ordered by their classes' representatives.
@@ -149,6 +154,8 @@ def mixed_leg_sets(records, keys, n: int, a: int, b: int) -> tuple[list, int]:
     sets = []
     for combo in class_multisets(order, n):
         if sum(c.numbers[0] for c in combo) - 6 * (n - 1) > a + b:
+            continue
+        if sum(c.numbers[2] for c in combo) - 3 * (n - 1) > a:   # ∩ T_i in R³, exact
             continue
         legs = _legs(combo, members)
         if legs is not None:
@@ -208,7 +215,22 @@ def _addressable(pattern, prismatic: bool) -> list:
     return direction_classes(pattern) if prismatic else rotation_classes(pattern)
 
 
-def leg_options(pattern, prismatic: bool = False) -> list[AssemblyChoice]:
+def named_classes(pattern, text: str) -> set:
+    """The classes whose axes qualify the leg's POC text (``A3`` is axis 3's class).
+
+    Yang's intersection depends on the legs' POC sets with their qualifiers:
+    a condition on a class no qualifier names leaves every leg's POC set and
+    their relations as they are, so it cannot change the answer.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> named_classes(parse_key("P.R.R.R|0.1.2.3|0-1,0-2,0-3,1-2|1-2|"),
+    ...               "[t^2(⊥A4) ∪ t^1(derived); r^2(∥◇(A2,A3))]")
+    {1, 2, 3}
+    """
+    return {pattern.classes[int(m.group(0)[1:]) - 1] for m in _AXIS.finditer(text)}
+
+
+def leg_options(pattern, prismatic: bool = False, named=None) -> list[AssemblyChoice]:
     """One leg's conditions against the one common d and o, weakest first.
 
     The symmetric vocabulary (each addressable class general, ⊥ d or ∥ d;
@@ -226,8 +248,10 @@ def leg_options(pattern, prismatic: bool = False) -> list[AssemblyChoice]:
     [((0, 'general'),), ((0, 'normal'),), ((0, 'parallel'),)]
     >>> len(leg_options(parse_key("R.P.R.R|0.1.2.2|||"), prismatic=True))   # 3 classes
     10
+
+    ``named``: only these classes take conditions (:func:`named_classes`).
     """
-    classes = _addressable(pattern, prismatic)
+    classes = [c for c in _addressable(pattern, prismatic) if named is None or c in named]
     groups = range(len(pattern.concurrent))
     out = []
     for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes)):
@@ -279,7 +303,7 @@ def states_only_relations(choices) -> bool:
 
 
 def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
-                           same=None, counts=None) -> list[MixedAssembly]:
+                           same=None, counts=None, named=None) -> list[MixedAssembly]:
     """Every assembly of the per-leg vocabulary for these legs, weakest first.
 
     Each leg takes one of its :func:`leg_options` (its own conditions
@@ -289,7 +313,8 @@ def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
     their choices in order, since swapping them gives the same mechanism.
     ``screen`` (:class:`gapoc.synth.mixed_rules.IntersectionScreen`) drops,
     leg by leg, the choices that Yang's intersection rules show cannot give
-    the target.  ``counts`` (a dict) receives ``options_vocabulary`` (every
+    the target, and ``named`` (a set of classes per leg, :func:`named_classes`)
+    leaves the classes no POC qualifier names general.  ``counts`` (a dict) receives ``options_vocabulary`` (every
     combination of leg options), ``options_pruned`` (dropped by the rules)
     and ``options`` (returned).
 
@@ -306,7 +331,8 @@ def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
     >>> [o.text for o in mixed_assembly_options(legs, screen=screen, counts=counts)], counts
     (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1})
     """
-    per_leg = [leg_options(p, prismatic) for p in patterns]
+    per_leg = [leg_options(p, prismatic, None if named is None else named[i])
+               for i, p in enumerate(patterns)]
     same = list(same) if same is not None else list(range(len(patterns)))
     found, pruned = [], [0]
 

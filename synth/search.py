@@ -45,7 +45,7 @@ from .assembly import (assembly_options, assembly_text, assembly_words,
 from .branches import generic_reference_point, instance_seed
 from .library import build_library, cache_directory
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
-                    mixed_assembly_words, mixed_leg_sets, mixed_structure)
+                    mixed_assembly_words, mixed_leg_sets, mixed_structure, named_classes)
 from .naming import known_name
 from .normal_form import collapse_rows
 from .parallel import chunked, run_tasks
@@ -89,6 +89,7 @@ class MixedTask(NamedTuple):
     allow_idle: bool
     expected: tuple
     prune: bool = True
+    texts: tuple = ()     # the legs' qualified POC texts: conditions only on the named classes
 
 
 class VerifyTask(NamedTuple):
@@ -334,12 +335,13 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
     """
     from .mixed_rules import IntersectionScreen
 
-    keys, a, b, allow_idle, expected, prune = task
+    keys, a, b, allow_idle, expected, prune, texts = task
     patterns = [parse_key(k) for k in keys]
     screen = IntersectionScreen(patterns, expected, a, b, _mixed_seed(keys)) if prune else None
+    named = [named_classes(p, t) for p, t in zip(patterns, texts)] if prune and texts else None
     counts = {}
     options = mixed_assembly_options(patterns, prismatic=a < 3, screen=screen, same=keys,
-                                     counts=counts)
+                                     counts=counts, named=named)
 
     def build(option):
         return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
@@ -431,7 +433,8 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules
     leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
     described = dict(leg_sets)
     tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys),
-                       not check_rules) for keys, _ in leg_sets]
+                       not check_rules, tuple(library.records[k].text for k in keys))
+             for keys, _ in leg_sets]
     results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
     evaluated = [result for chunk in results for result in chunk]
     accepted = [(keys, option) for keys, options, _ in evaluated for option in options]
@@ -441,31 +444,38 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules
         counts[f"mixed_{name}"] = sum(c[name] for _, _, c in evaluated)
     counts["mixed_leg_sets_without_options"] = sum(1 for _, _, c in evaluated if not c["options"])
     if check_rules:
-        expected = {task.keys: task.expected for task in tasks}
         counts["mixed_rule_disagreements"] = len(mixed_pruning_disagreements(
-            accepted, expected, a, b))
+            accepted, {task.keys: task for task in tasks}))
     return accepted, described, counts
 
 
-def mixed_pruning_disagreements(accepted, expected, a: int, b: int) -> list:
-    """The accepted ``(keys, MixedAssembly)`` that the intersection rules would drop.
+def mixed_pruning_disagreements(accepted, tasks) -> list:
+    """The accepted ``(keys, MixedAssembly)`` that the pruning of :func:`evaluate_mixed`
+    would not have offered: the intersection rules drop it, or it states a condition on
+    a class no POC qualifier names.
 
-    ``expected``: ``{keys: the legs' POC numbers}``.  Empty when the pruning
-    of :func:`evaluate_mixed` loses nothing the engine accepts.
+    ``tasks``: ``{keys: MixedTask}`` (numbers and texts of the legs, the target).
+    Empty when the pruning loses nothing the engine accepts.
 
     >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
-    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, prune=False)
+    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, False,
+    ...                  ("[t^3; r^1(∥A1)]", "[t^3; r^1(∥A2)]") * 2)
     >>> _, accepted, counts = evaluate_mixed(task)
-    >>> mixed_pruning_disagreements([(keys, o) for o in accepted], {keys: task.expected}, 3, 1)
+    >>> mixed_pruning_disagreements([(keys, o) for o in accepted], {keys: task})
     []
     """
     from .mixed_rules import IntersectionScreen
 
     out = []
     for keys, option in accepted:
-        screen = IntersectionScreen([parse_key(k) for k in keys], expected[keys], a, b,
-                                    _mixed_seed(keys))
-        if not screen.allows(option):
+        task = tasks[keys]
+        patterns = [parse_key(k) for k in keys]
+        screen = IntersectionScreen(patterns, task.expected, task.a, task.b, _mixed_seed(keys))
+        unnamed = task.texts and any(
+            c not in named_classes(p, t) and x != "general"
+            for i, (p, t) in enumerate(zip(patterns, task.texts))
+            for c, x in option.leg(i).directions)
+        if unnamed or not screen.allows(option):
             out.append((keys, option))
     return out
 

@@ -219,9 +219,14 @@ def test_pruning_loses_nothing_the_engine_accepts(target, synthesis):
 def test_disagreements_are_found():
     """The check itself can fail: an accepted option the rules reject is reported."""
     keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
-    expected = {keys: ((4, 1, 3, 3),) * 4}
+    task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, False,
+                     ("[t^3; r^1(∥A1)]", "[t^3; r^1(∥A2)]") * 2)
     general = MixedAssembly()
-    assert mixed_pruning_disagreements([(keys, general)], expected, 3, 1) == [(keys, general)]
+    assert mixed_pruning_disagreements([(keys, general)], {keys: task}) == [(keys, general)]
+    parallel = MixedAssembly.uniform([parse_key(k) for k in keys], "parallel")
+    assert mixed_pruning_disagreements([(keys, parallel)], {keys: task}) == []
+    blind = task._replace(texts=("[t^3; r^1]",) * 4)       # no qualifier names the R
+    assert mixed_pruning_disagreements([(keys, parallel)], {keys: blind}) == [(keys, parallel)]
 
 
 def _legs_of(records, a, b, n, count, seed):
