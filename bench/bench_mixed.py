@@ -9,7 +9,9 @@ the wall time of the mixed stage and of the whole run, and the load average.
     python bench/bench_mixed.py --max-joints 4 --target 3T0R --target "3T1R:4" ...
 
 ``3T1R:4`` is 3T1R with 4 legs.  ``--check`` builds every option (no
-pruning) and reports the accepted options the rules would drop.
+pruning) and reports the accepted options the rules would drop;
+``--stage-only`` times the library and the mixed assembly search alone (no
+verification, no normal form).
 """
 
 from __future__ import annotations
@@ -46,18 +48,47 @@ def run_one(target, branches, max_joints, jobs, check):
             "total_s": round(total, 1)}
 
 
+def run_stage(target, branches, max_joints, jobs, check):
+    """The mixed stage alone (library, assembly search of the mixed leg sets), no
+    verification: for targets whose mixed rows are too many to verify in the time."""
+    from gapoc.synth.library import build_library
+    from gapoc.synth.search import _evaluate_mixed_chunk, _mixed_candidates, branch_candidates
+    from gapoc.synth.targets import default_branch_count, parse_target
+
+    a, b = parse_target(target)
+    n = branches or default_branch_count(a, b)
+    started = time.perf_counter()
+    library = build_library(max_joints, jobs=jobs, targets=[(a, b)])
+    built = time.perf_counter()
+    accepted, _, c = _mixed_candidates(library, branch_candidates(library, a, b), n, a, b,
+                                       False, lambda f, chunks: [f(x) for x in chunks], check)
+    done = time.perf_counter()
+    return {"target": target + (f" ({branches} legs)" if branches else ""),
+            "classes": c["mixed_classes"], "multisets": c["mixed_leg_sets"],
+            "leg_sets_with_options": c["mixed_leg_sets"] - c["mixed_leg_sets_without_options"],
+            "vocabulary": c["mixed_options_vocabulary"], "pruned": c["mixed_options_pruned"],
+            "options": c["mixed_options"], "built": c["mixed_options_evaluated"],
+            "accepted": c["mixed_accepted"], "mixed_rows": "not verified",
+            "mixed_rejected": "", "disagreements": c.get("mixed_rule_disagreements", ""),
+            "rows": "", "mixed_s": round(done - built, 1), "verification_s": "",
+            "total_s": round(done - started, 1)}
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--target", action="append", required=True)
     parser.add_argument("--max-joints", type=int, default=4)
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--check", action="store_true")
+    parser.add_argument("--stage-only", action="store_true",
+                        help="the mixed stage alone, no verification of its rows")
     parser.add_argument("--one", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.one:
         target, _, legs = args.one.partition(":")
-        print(json.dumps(run_one(target, int(legs) if legs else None, args.max_joints,
-                                 args.jobs, args.check)))
+        run = run_stage if args.stage_only else run_one
+        print(json.dumps(run(target, int(legs) if legs else None, args.max_joints,
+                             args.jobs, args.check)))
         return
     print("| target | classes | multisets | with options | vocabulary | pruned | left | built "
           "| accepted | mixed rows | rejected | mixed s | verification s | total s | load |")
@@ -68,7 +99,9 @@ def main(argv=None):
             before = os.getloadavg()[0]
             out = subprocess.run([sys.executable, __file__, "--one", target, "--max-joints",
                                   str(args.max_joints), "--jobs", str(args.jobs)]
-                                 + (["--check"] if args.check else []) + ["--target", target],
+                                 + (["--check"] if args.check else [])
+                                 + (["--stage-only"] if args.stage_only else [])
+                                 + ["--target", target],
                                  env=env, capture_output=True, text=True, check=True)
             after = os.getloadavg()[0]
             r = json.loads(out.stdout.strip().splitlines()[-1])

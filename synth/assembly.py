@@ -271,7 +271,8 @@ def build_mixed_mechanism(patterns, seed: int, expected=None, name: str = "mecha
 
     ``assembly`` is a :class:`gapoc.synth.mixed.MixedAssembly` (None:
     general, no relation between the legs): each leg's classes ∥ or ⊥ one
-    common direction d, its concurrent groups through one common point o.  Built as :func:`build_parallel_mechanism` builds, on
+    common direction d, its concurrent groups through one common point o.
+    Built as :func:`build_parallel_mechanism` builds, on
     :func:`gapoc.synth.mixed.mixed_structure_value`.  Returns None when the
     conditions cannot be met.
     """

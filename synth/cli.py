@@ -56,7 +56,8 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--allow-idle", is_flag=True, help="Keep mechanisms with idle motions.")
 @click.option("--mixed", is_flag=True,
               help="Also mechanisms whose legs are different branch types: every multiset "
-                   "of leg POC classes, uniform assembly conditions.")
+                   "of leg POC classes, each leg's conditions against one common d and o, "
+                   "pruned by Yang's intersection rules.")
 @click.option("--keep-rejected", is_flag=True,
               help="Also write rows that finite motion rejected, with the reason.")
 @click.option("--jobs", type=int, default=None, show_default="all cores",
@@ -70,7 +71,8 @@ def _target_texts(targets, targets_file) -> list:
                    "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")
 @click.option("--check-rules", is_flag=True,
               help="Run the GA engine on every branch pattern and report where Yang's union "
-                   "rules disagree (the rows are the same as without it).")
+                   "rules disagree (the rows are the same as without it); with --mixed, "
+                   "build every mixed assembly and count those the pruning would lose.")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @click.option("--sort", metavar="COLUMN",
               help="Order the CSV and the page by this column (default: the practical score).")

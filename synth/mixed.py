@@ -314,9 +314,10 @@ def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
     ``screen`` (:class:`gapoc.synth.mixed_rules.IntersectionScreen`) drops,
     leg by leg, the choices that Yang's intersection rules show cannot give
     the target, and ``named`` (a set of classes per leg, :func:`named_classes`)
-    leaves the classes no POC qualifier names general.  ``counts`` (a dict) receives ``options_vocabulary`` (every
-    combination of leg options), ``options_pruned`` (dropped by the rules)
-    and ``options`` (returned).
+    leaves the classes no POC qualifier names general.  ``counts`` (a dict)
+    receives ``options_vocabulary`` (every combination of leg options),
+    ``options_pruned`` (partial choices dropped by the rules) and ``options``
+    (returned).
 
     >>> from gapoc.synth.patterns import parse_key
     >>> from gapoc.synth.mixed_rules import IntersectionScreen
@@ -326,7 +327,8 @@ def mixed_assembly_options(patterns, prismatic: bool = False, screen=None,
     >>> legs = [parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")] * 2
     >>> counts = {}
     >>> [o.text for o in mixed_assembly_options(legs, counts=counts)][:3], counts
-    (['', '0∥|1⊥||', '0∥||0⊥|'], {'options_vocabulary': 81, 'options_pruned': 0, 'options': 67})
+    (['', '0∥|1⊥||', '0∥||0⊥|'], \
+{'options_vocabulary': 81, 'options_pruned': 0, 'options': 67})
     >>> screen = IntersectionScreen(legs, [(4, 1, 3, 3)] * 4, 3, 1, seed=1)     # 3T1R
     >>> [o.text for o in mixed_assembly_options(legs, screen=screen, counts=counts)], counts
     (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1})
@@ -478,7 +480,8 @@ def _check_assembly(patterns, assembly):
 
 
 def mixed_assembly_symbols(patterns, assembly: MixedAssembly) -> str:
-    """The conditions leg by leg, ``" | "`` between legs: ``1∥d | 1∥d | 2∥d``; empty if general."""
+    """The conditions leg by leg, ``" | "`` between legs: ``1∥d | 1∥d | 2∥d``;
+    empty if general."""
     if assembly is None or assembly.is_general:
         return ""
     return " | ".join(", ".join(condition_text(c) for c in leg_conditions(p, assembly, b))

@@ -426,14 +426,15 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
 def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=False):
     """Accepted mixed leg sets (every class multiset, every minimal option) and the counts.
 
-    With ``check_rules`` every option of the vocabulary is built (no pruning)
-    and ``mixed_rule_disagreements`` counts the accepted options that the
-    intersection rules would have dropped (:func:`mixed_pruning_disagreements`).
+    With ``check_rules`` every option of the whole vocabulary is also built (no
+    pruning, every class) and ``mixed_rule_disagreements`` counts the options it
+    accepts that the pruned search loses (:func:`mixed_pruning_disagreements`);
+    the rows are the pruned search's.
     """
     leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
     described = dict(leg_sets)
     tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys),
-                       not check_rules, tuple(library.records[k].text for k in keys))
+                       True, tuple(library.records[k].text for k in keys))
              for keys, _ in leg_sets]
     results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
     evaluated = [result for chunk in results for result in chunk]
@@ -444,38 +445,55 @@ def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules
         counts[f"mixed_{name}"] = sum(c[name] for _, _, c in evaluated)
     counts["mixed_leg_sets_without_options"] = sum(1 for _, _, c in evaluated if not c["options"])
     if check_rules:
+        whole = [task._replace(prune=False) for task in tasks]
+        full = [(keys, option) for chunk in run(_evaluate_mixed_chunk, chunked(whole, 8))
+                for keys, options, _ in chunk for option in options]
+        counts["mixed_options_unpruned_accepted"] = len(full)
         counts["mixed_rule_disagreements"] = len(mixed_pruning_disagreements(
-            accepted, {task.keys: task for task in tasks}))
+            full, accepted, {task.keys: task for task in tasks}))
     return accepted, described, counts
 
 
-def mixed_pruning_disagreements(accepted, tasks) -> list:
-    """The accepted ``(keys, MixedAssembly)`` that the pruning of :func:`evaluate_mixed`
-    would not have offered: the intersection rules drop it, or it states a condition on
-    a class no POC qualifier names.
+def mixed_pruning_disagreements(full, pruned, tasks) -> list:
+    """The options accepted from the whole vocabulary that the pruned search loses.
 
-    ``tasks``: ``{keys: MixedTask}`` (numbers and texts of the legs, the target).
-    Empty when the pruning loses nothing the engine accepts.
+    ``full`` and ``pruned``: accepted ``(keys, MixedAssembly)`` of the same leg
+    sets without and with pruning (:func:`evaluate_mixed`); ``tasks``:
+    ``{keys: MixedTask}``.  An option of ``full`` is lost when no option of
+    ``pruned`` for its legs has the same or a weaker geometry (relations that
+    hold in the first instances, :mod:`gapoc.synth.minimality`): one geometry
+    written with other labels (``P1⊥d, P2⊥d`` where both P are ⊥ the R, and
+    ``R∥d``) is one row.  Empty when the pruning loses nothing the engine accepts.
 
     >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
-    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, False,
-    ...                  ("[t^3; r^1(∥A1)]", "[t^3; r^1(∥A2)]") * 2)
-    >>> _, accepted, counts = evaluate_mixed(task)
-    >>> mixed_pruning_disagreements([(keys, o) for o in accepted], {keys: task})
+    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4)
+    >>> full = [(keys, o) for o in evaluate_mixed(task._replace(prune=False))[1]]
+    >>> mixed_pruning_disagreements(full, [(keys, o) for o in evaluate_mixed(task)[1]],
+    ...                             {keys: task})
     []
+    >>> mixed_pruning_disagreements(full, [], {keys: task}) == full
+    True
     """
-    from .mixed_rules import IntersectionScreen
+    from .minimality import geometry, is_weaker_geometry, same_geometry
+
+    kept = {}
+    for keys, option in pruned:
+        kept.setdefault(keys, []).append(option)
+
+    def shape(keys, option):
+        mechanism = build_mixed_mechanism([parse_key(k) for k in keys], _mixed_seed(keys, option),
+                                          tasks[keys].expected, assembly=option)
+        return None if mechanism is None else geometry(mechanism)
 
     out = []
-    for keys, option in accepted:
-        task = tasks[keys]
-        patterns = [parse_key(k) for k in keys]
-        screen = IntersectionScreen(patterns, task.expected, task.a, task.b, _mixed_seed(keys))
-        unnamed = task.texts and any(
-            c not in named_classes(p, t) and x != "general"
-            for i, (p, t) in enumerate(zip(patterns, task.texts))
-            for c, x in option.leg(i).directions)
-        if unnamed or not screen.allows(option):
+    for keys, option in full:
+        if option in kept.get(keys, ()):
+            continue
+        mine = shape(keys, option)
+        others = [shape(keys, o) for o in kept.get(keys, ())]
+        if mine is None or not any(g is not None and (same_geometry(g, mine) or
+                                                      is_weaker_geometry(g, mine))
+                                   for g in others):
             out.append((keys, option))
     return out
 

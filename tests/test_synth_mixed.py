@@ -66,7 +66,8 @@ def _row_options(row, records, a, b):
     keys = row["_key"]
     patterns = [parse_key(k) for k in keys]
     _, options, _ = evaluate_mixed(MixedTask(keys, a, b, False,
-                                             tuple(records[k].numbers for k in keys)))
+                                             tuple(records[k].numbers for k in keys), True,
+                                             tuple(records[k].text for k in keys)))
     mine = [o for o in options if mixed_structure(patterns, o) == row["structure"]]
     assert len(mine) == 1, (row["structure"], [mixed_structure(patterns, o) for o in options])
     return options, mine[0]
@@ -127,7 +128,8 @@ def test_per_leg_conditions_are_used(synthesis):
     """2T1R at max-joints 3: a row whose legs take different conditions (the uniform
     vocabulary had none)."""
     result = synthesis("2T1R", mixed=True, jobs=1, **RUNS["2T1R"])
-    marks = [{"".join(ch for ch in leg if ch in "⊥∥@") for leg in row["assembly_symbols"].split(" | ")}
+    marks = [{"".join(ch for ch in leg if ch in "⊥∥@")
+              for leg in row["assembly_symbols"].split(" | ")}
              for row in _mixed_rows(result) if row["assembly_symbols"]]
     assert any(len(m) > 1 for m in marks), marks
 
@@ -204,29 +206,29 @@ def test_accepted_mixed_assemblies_are_minimal(mixed_run):
 
 @pytest.mark.parametrize("target", ["2T1R", "3T1R"])
 def test_pruning_loses_nothing_the_engine_accepts(target, synthesis):
-    """The check mode builds every option: the rules would drop none it accepts, and
-    the rows are the pruned run's rows."""
+    """The check mode builds every option of the whole vocabulary: the pruned search
+    keeps a row of the same geometry for each it accepts, and the rows are unchanged."""
     pruned = synthesis(target, mixed=True, jobs=1, **RUNS[target])
     checked = synthesis(target, mixed=True, jobs=1, check_rules=True, **RUNS[target])
     assert checked.counts["mixed_rule_disagreements"] == 0
-    assert checked.counts["mixed_options_pruned"] == 0
+    assert checked.counts["mixed_options_unpruned_accepted"] >= 1
     assert pruned.counts["mixed_options_pruned"] > 0
-    assert checked.counts["mixed_options"] > pruned.counts["mixed_options"]
     assert [r["structure"] for r in _mixed_rows(checked)] == \
         [r["structure"] for r in _mixed_rows(pruned)]
 
 
 def test_disagreements_are_found():
-    """The check itself can fail: an accepted option the rules reject is reported."""
+    """The check itself can fail: an accepted option with no counterpart is reported."""
     keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
-    task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4, False,
-                     ("[t^3; r^1(∥A1)]", "[t^3; r^1(∥A2)]") * 2)
-    general = MixedAssembly()
-    assert mixed_pruning_disagreements([(keys, general)], {keys: task}) == [(keys, general)]
+    task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4)
     parallel = MixedAssembly.uniform([parse_key(k) for k in keys], "parallel")
-    assert mixed_pruning_disagreements([(keys, parallel)], {keys: task}) == []
-    blind = task._replace(texts=("[t^3; r^1]",) * 4)       # no qualifier names the R
-    assert mixed_pruning_disagreements([(keys, parallel)], {keys: blind}) == [(keys, parallel)]
+    general = MixedAssembly()
+    assert mixed_pruning_disagreements([(keys, parallel)], [], {keys: task}) == [(keys, parallel)]
+    assert mixed_pruning_disagreements([(keys, parallel)], [(keys, parallel)],
+                                       {keys: task}) == []
+    # a weaker geometry kept covers a stronger one
+    assert mixed_pruning_disagreements([(keys, parallel)], [(keys, general)],
+                                       {keys: task}) == []
 
 
 def _legs_of(records, a, b, n, count, seed):
