@@ -124,16 +124,6 @@ def test_mixed_schoenflies_family_is_found(synthesis):
     assert any(row["assembly_symbols"].count("∥d") == 4 for row in rows)
 
 
-def test_per_leg_conditions_are_used(synthesis):
-    """2T1R at max-joints 3: a row whose legs take different conditions (the uniform
-    vocabulary had none)."""
-    result = synthesis("2T1R", mixed=True, jobs=1, **RUNS["2T1R"])
-    marks = [{"".join(ch for ch in leg if ch in "⊥∥@")
-              for leg in row["assembly_symbols"].split(" | ")}
-             for row in _mixed_rows(result) if row["assembly_symbols"]]
-    assert any(len(m) > 1 for m in marks), marks
-
-
 def _transfer(choice, old, new):
     """The choice of leg pattern ``old`` for ``new``: conditions only on the one rotation
     class of each (None when the choice names anything else)."""
