@@ -101,9 +101,7 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
 
     ``directions`` maps a class to ``"normal"``/``"parallel"``/``"general"``,
     ``centres`` a concurrent-group index to ``"common"``/``"general"``;
-    ``shared``: the conditioned classes share one common direction (a mixed
-    row), so ∥ d does not imply the ⊥ atom (a class ⊥ d and one ∥ d are ⊥
-    each other, two ∥ d are parallel: neither is a case of the other).  The
+    ``shared``: the conditioned classes share one common direction.  The
     coaxial mark of a C is dropped: an R and a P parallel to it are a C.
 
     >>> from gapoc.synth.patterns import parse_key
@@ -127,9 +125,8 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
     conditioned = []
     for i, c in enumerate(classes):
         condition = directions.get(c, "general")
-        if condition == "normal" or (condition == "parallel" and not shared):
-            assembly.add(("normal", i))
         if condition in ("normal", "parallel"):
+            assembly.add(("normal", i))
             conditioned.append(i)
         if condition == "parallel":
             assembly.add(("parallel", i))

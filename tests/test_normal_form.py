@@ -86,11 +86,14 @@ def test_identical_mechanisms_are_found_across_legs():
     a, b = parse_key("R.R.R.P|0.0.0.1|||"), parse_key("P.R.R.R|0.1.1.1|||")
     c_leg = parse_key("R.P.R.R|0.0.0.0|||0-1")           # C∥R∥R
     c_other = parse_key("R.R.R.P|0.0.0.0|||")            # R∥R∥R∥P: the same chain
-    uniform = MixedAssembly("parallel")
-    first = topology_graph(mechanism_legs([a, a, c_leg], uniform))
-    second = topology_graph(mechanism_legs([c_other, a, a], uniform))
+
+    def uniform(legs):
+        return mechanism_legs(legs, MixedAssembly.uniform(legs, "parallel"))
+
+    first = topology_graph(uniform([a, a, c_leg]))
+    second = topology_graph(uniform([c_other, a, a]))
     assert same_mechanism(first, second)                 # legs in another order, rewritten
-    third = topology_graph(mechanism_legs([b, a, c_leg], uniform))
+    third = topology_graph(uniform([b, a, c_leg]))
     assert not same_mechanism(first, third)
     general = topology_graph(mechanism_legs([a, a, c_leg], MixedAssembly()))
     assert not same_mechanism(first, general)            # the assembly differs
@@ -99,7 +102,7 @@ def test_identical_mechanisms_are_found_across_legs():
 def test_a_symmetric_row_and_a_mixed_row_of_one_leg_are_one_mechanism():
     leg = parse_key("P.R.R.R|0.1.1.1|||")
     symmetric = mechanism_legs([leg] * 3, AssemblyChoice(((1, "parallel"),), ()))
-    mixed = mechanism_legs([leg] * 3, MixedAssembly("parallel"))
+    mixed = mechanism_legs([leg] * 3, MixedAssembly.uniform([leg] * 3, "parallel"))
     assert same_mechanism(topology_graph(symmetric), topology_graph(mixed))
 
 
@@ -196,10 +199,12 @@ def test_a_mixed_row_is_compared_with_mixed_rows_only():
     chain, and two mixed writings of one chain are one row."""
     leg, other = "P.P.P.R|0.1.2.0|||", "P.P.P.R|0.1.2.1|||"      # R ∥ P1, R ∥ P2: one chain
     symmetric = _row(leg, AssemblyChoice(((0, "parallel"),), ()), n=4)
-    mixed = _row(leg, MixedAssembly("parallel"), n=4, structure="A")
-    mixed["_patterns"] = [parse_key(leg)] * 2 + [parse_key(other)] * 2
-    swapped = _row(leg, MixedAssembly("parallel"), n=4, structure="B")
-    swapped["_patterns"] = [parse_key(other)] * 2 + [parse_key(leg)] * 2
+    legs = [parse_key(leg)] * 2 + [parse_key(other)] * 2
+    mixed = _row(leg, MixedAssembly.uniform(legs, "parallel"), n=4, structure="A")
+    mixed["_patterns"] = legs
+    turned = legs[2:] + legs[:2]
+    swapped = _row(leg, MixedAssembly.uniform(turned, "parallel"), n=4, structure="B")
+    swapped["_patterns"] = turned
     pairs, counts = collapse_rows([(symmetric, None), (mixed, None), (swapped, None)])
     assert [r for r, _ in pairs] == [symmetric, mixed]
     assert mixed["variants"] == "B" and counts["twin_rows"] == 1
