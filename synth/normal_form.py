@@ -210,17 +210,13 @@ def _normal_leg(word, leg, assembly):
 def mechanism_legs(patterns, assembly) -> list:
     """The writing of every leg of a row: ``patterns`` one per leg, ``assembly`` an
     :class:`~gapoc.synth.assembly.AssemblyChoice` (symmetric row, a direction per class)
-    or a :class:`~gapoc.synth.mixed.MixedAssembly` (one direction for every rotation
-    class of every leg)."""
+    or a :class:`~gapoc.synth.mixed.MixedAssembly` (each leg's classes against one
+    common direction)."""
     if isinstance(assembly, AssemblyChoice):
         directions, centres = dict(assembly.directions), dict(assembly.centres)
         return [leg_writing(p, directions, centres) for p in patterns]
-    legs = []
-    for p in patterns:
-        directions = {c: assembly.direction for c in rotation_classes(p)}
-        centres = {g: assembly.centre for g in range(len(p.concurrent))}
-        legs.append(leg_writing(p, directions, centres, shared=True))
-    return legs
+    return [leg_writing(p, dict(assembly.leg(i).directions), dict(assembly.leg(i).centres),
+                        shared=True) for i, p in enumerate(patterns)]
 
 
 def mechanism_key(legs) -> tuple:
