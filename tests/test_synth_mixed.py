@@ -194,10 +194,11 @@ def test_accepted_mixed_assemblies_are_minimal(mixed_run):
                 (a, b, a + b), (keys, weaker)
 
 
-@pytest.mark.parametrize("target", ["2T1R", "3T1R"])
+@pytest.mark.parametrize("target", [pytest.param("2T1R", marks=pytest.mark.slow), "3T1R"])
 def test_pruning_loses_nothing_the_engine_accepts(target, synthesis):
     """The check mode builds every option of the whole vocabulary: the pruned search
-    keeps a row of the same geometry for each it accepts, and the rows are unchanged."""
+    keeps a row of the same geometry for each it accepts, and the rows are unchanged
+    (2T1R, whose whole vocabulary takes minutes, in the slow run)."""
     pruned = synthesis(target, mixed=True, jobs=1, **RUNS[target])
     checked = synthesis(target, mixed=True, jobs=1, check_rules=True, **RUNS[target])
     assert checked.counts["mixed_rule_disagreements"] == 0
