@@ -52,7 +52,8 @@ def run_stage(target, branches, max_joints, jobs, check):
     """The mixed stage alone (library, assembly search of the mixed leg sets), no
     verification: for targets whose mixed rows are too many to verify in the time."""
     from gapoc.synth.library import build_library
-    from gapoc.synth.search import _evaluate_mixed_chunk, _mixed_candidates, branch_candidates
+    from gapoc.synth.mixed_search import evaluate_mixed_chunk, mixed_candidates
+    from gapoc.synth.search import branch_candidates
     from gapoc.synth.targets import default_branch_count, parse_target
 
     a, b = parse_target(target)
@@ -60,7 +61,7 @@ def run_stage(target, branches, max_joints, jobs, check):
     started = time.perf_counter()
     library = build_library(max_joints, jobs=jobs, targets=[(a, b)])
     built = time.perf_counter()
-    accepted, _, c = _mixed_candidates(library, branch_candidates(library, a, b), n, a, b,
+    accepted, _, c = mixed_candidates(library, branch_candidates(library, a, b), n, a, b,
                                        False, lambda f, chunks: [f(x) for x in chunks], check)
     done = time.perf_counter()
     return {"target": target + (f" ({branches} legs)" if branches else ""),

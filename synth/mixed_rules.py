@@ -26,7 +26,7 @@ never smaller than the generic ones (a special draw can only make them
 larger), so a draw can keep a hopeless choice but never drop a good one.
 A leg whose draw does not reproduce its exact numbers (the rules are unsure
 of it, or the draw failed) bounds nothing (``R³``).  The check mode
-(``prune=False`` of :func:`gapoc.synth.search.evaluate_mixed`, the tests)
+(``prune=False`` of :func:`gapoc.synth.mixed_search.evaluate_mixed`, the tests)
 runs every option and confirms that the dropped ones all fail.
 
 Examples

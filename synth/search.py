@@ -12,7 +12,7 @@ Stages (each counted in :attr:`SynthesisResult.counts`):
    equals the target's dimension (no idle motion unless asked), a second
    independent instance agrees (a third breaks a tie), and no weaker
    assembly of the same branches already does it; with ``mixed``, the same
-   for legs of different types (:mod:`gapoc.synth.mixed`);
+   for legs of different types (:mod:`gapoc.synth.mixed_search`);
 4. verification: the full-cycle analysis (finite motion of the whole
    mechanism) must confirm type and DOF; rows that fail are counted and left
    out (or written with their reason).
@@ -44,8 +44,7 @@ from .assembly import (assembly_options, assembly_text, assembly_words,
                        structure_notation)
 from .branches import generic_reference_point, instance_seed
 from .library import build_library, cache_directory
-from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
-                    mixed_assembly_words, mixed_leg_sets, mixed_structure, named_classes)
+from .mixed import mixed_assembly_symbols, mixed_assembly_words, mixed_structure
 from .naming import known_name
 from .normal_form import collapse_rows
 from .parallel import chunked, run_tasks
@@ -54,9 +53,8 @@ from .targets import default_branch_count, parse_target, target_name
 from .task_cache import TaskCache, cached_results
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
-           "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
-           "mixed_pruning_disagreements",
-           "AssemblyTask", "MixedTask", "VerifyTask", "CSV_FIELDS"]
+           "float_screen_numbers", "evaluate_assemblies", "verify_candidate",
+           "AssemblyTask", "VerifyTask", "CSV_FIELDS"]
 
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
               "assembly", "assembly_symbols", "platform_poc", "type", "dof", "xi",
@@ -73,23 +71,6 @@ class AssemblyTask(NamedTuple):
     n: int
     allow_idle: bool
     expected: tuple
-
-
-class MixedTask(NamedTuple):
-    """One mixed leg set to assemble (one key per leg) and the legs' POC numbers.
-
-    ``prune``: drop the options Yang's intersection rules rule out before
-    building them (:mod:`gapoc.synth.mixed_rules`); False builds every option
-    of the vocabulary (the check mode).
-    """
-
-    keys: tuple
-    a: int
-    b: int
-    allow_idle: bool
-    expected: tuple
-    prune: bool = True
-    texts: tuple = ()     # the legs' qualified POC texts: conditions only on the named classes
 
 
 class VerifyTask(NamedTuple):
@@ -310,51 +291,11 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
     return sorted((o for o, _ in accepted), key=order.get), evaluated
 
 
-def _mixed_seed(keys, assembly=None, salt=0):
-    text = "+".join(keys)
-    if assembly is not None and not assembly.is_general:
-        text += f"#{assembly.text}"
-    return instance_seed(text, salt)
-
-
-def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
-    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...], counts)``.
-
-    The options are the per-leg vocabulary (:func:`~gapoc.synth.mixed.mixed_assembly_options`;
-    P and Pa classes too when the target has fewer than three translations),
-    less those Yang's intersection rules rule out (unless ``task.prune`` is
-    False), minimal by geometry as in :func:`evaluate_assemblies`.  ``counts``:
-    ``options_vocabulary``, ``options_pruned``, ``options`` (left) and
-    ``options_evaluated`` (with an instance built).
-
-    >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2           # 3T1R, 4 legs
-    >>> _, accepted, counts = evaluate_mixed(MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4))
-    >>> [o.text for o in accepted], counts
-    (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1, \
-'options_evaluated': 1})
-    """
-    from .mixed_rules import IntersectionScreen
-
-    keys, a, b, allow_idle, expected, prune, texts = task
-    patterns = [parse_key(k) for k in keys]
-    screen = IntersectionScreen(patterns, expected, a, b, _mixed_seed(keys)) if prune else None
-    named = [named_classes(p, t) for p, t in zip(patterns, texts)] if prune and texts else None
-    counts = {}
-    options = mixed_assembly_options(patterns, prismatic=a < 3, screen=screen, same=keys,
-                                     counts=counts, named=named)
-
-    def build(option):
-        return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
-                                                  expected, assembly=option)
-
-    accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle)
-    counts["options_evaluated"] = evaluated
-    return keys, accepted, counts
-
-
 def _build_candidate(key, assembly, n, expected):
     """The mechanism and structure text of a symmetric (key) or mixed (tuple of keys) row."""
     if isinstance(key, tuple):
+        from .mixed_search import _mixed_seed
+
         patterns = [parse_key(k) for k in key]
         structure = mixed_structure(patterns, assembly)
         mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly), expected,
@@ -421,81 +362,6 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
         "_freedom": sum(br.freedom for br in mechanism.branches),
     }
     return row, mechanism
-
-
-def _mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=False):
-    """Accepted mixed leg sets (every class multiset, every minimal option) and the counts.
-
-    With ``check_rules`` every option of the whole vocabulary is also built (no
-    pruning, every class) and ``mixed_rule_disagreements`` counts the options it
-    accepts that the pruned search loses (:func:`mixed_pruning_disagreements`);
-    the rows are the pruned search's.
-    """
-    leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
-    described = dict(leg_sets)
-    tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys),
-                       True, tuple(library.records[k].text for k in keys))
-             for keys, _ in leg_sets]
-    results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
-    evaluated = [result for chunk in results for result in chunk]
-    accepted = [(keys, option) for keys, options, _ in evaluated for option in options]
-    counts = {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
-              "mixed_accepted": len(accepted)}
-    for name in ("options_vocabulary", "options_pruned", "options", "options_evaluated"):
-        counts[f"mixed_{name}"] = sum(c[name] for _, _, c in evaluated)
-    counts["mixed_leg_sets_without_options"] = sum(1 for _, _, c in evaluated if not c["options"])
-    if check_rules:
-        whole = [task._replace(prune=False) for task in tasks]
-        full = [(keys, option) for chunk in run(_evaluate_mixed_chunk, chunked(whole, 8))
-                for keys, options, _ in chunk for option in options]
-        counts["mixed_options_unpruned_accepted"] = len(full)
-        counts["mixed_rule_disagreements"] = len(mixed_pruning_disagreements(
-            full, accepted, {task.keys: task for task in tasks}))
-    return accepted, described, counts
-
-
-def mixed_pruning_disagreements(full, pruned, tasks) -> list:
-    """The options accepted from the whole vocabulary that the pruned search loses.
-
-    ``full`` and ``pruned``: accepted ``(keys, MixedAssembly)`` of the same leg
-    sets without and with pruning (:func:`evaluate_mixed`); ``tasks``:
-    ``{keys: MixedTask}``.  An option of ``full`` is lost when no option of
-    ``pruned`` for its legs has the same or a weaker geometry (relations that
-    hold in the first instances, :mod:`gapoc.synth.minimality`): one geometry
-    written with other labels (``P1⊥d, P2⊥d`` where both P are ⊥ the R, and
-    ``R∥d``) is one row.  Empty when the pruning loses nothing the engine accepts.
-
-    >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2
-    >>> task = MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4)
-    >>> full = [(keys, o) for o in evaluate_mixed(task._replace(prune=False))[1]]
-    >>> mixed_pruning_disagreements(full, [(keys, o) for o in evaluate_mixed(task)[1]],
-    ...                             {keys: task})
-    []
-    >>> mixed_pruning_disagreements(full, [], {keys: task}) == full
-    True
-    """
-    from .minimality import geometry, is_weaker_geometry, same_geometry
-
-    kept = {}
-    for keys, option in pruned:
-        kept.setdefault(keys, []).append(option)
-
-    def shape(keys, option):
-        mechanism = build_mixed_mechanism([parse_key(k) for k in keys], _mixed_seed(keys, option),
-                                          tasks[keys].expected, assembly=option)
-        return None if mechanism is None else geometry(mechanism)
-
-    out = []
-    for keys, option in full:
-        if option in kept.get(keys, ()):
-            continue
-        mine = shape(keys, option)
-        others = [shape(keys, o) for o in kept.get(keys, ())]
-        if mine is None or not any(g is not None and (same_geometry(g, mine) or
-                                                      is_weaker_geometry(g, mine))
-                                   for g in others):
-            out.append((keys, option))
-    return out
 
 
 def branch_candidates(library, a: int, b: int) -> list[str]:
@@ -575,8 +441,10 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             return run_tasks(function, chunks, jobs=jobs, backend=backend, scheduler=scheduler,
                              label="mixed", progress=progress)
 
-        mixed_sets, leg_classes, mixed_counts = _mixed_candidates(library, candidates, n, a, b,
-                                                                  allow_idle, run, check_rules)
+        from .mixed_search import mixed_candidates
+
+        mixed_sets, leg_classes, mixed_counts = mixed_candidates(library, candidates, n, a, b,
+                                                                 allow_idle, run, check_rules)
         for keys, option in mixed_sets:
             accepted.append((keys, option))
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
@@ -623,7 +491,3 @@ def _evaluate_chunk(tasks):
 
 def _verify_chunk(tasks):
     return [verify_candidate(t) for t in tasks]
-
-
-def _evaluate_mixed_chunk(tasks):
-    return [evaluate_mixed(t) for t in tasks]

@@ -33,8 +33,8 @@ from gapoc.synth.mixed import (MixedAssembly, class_members, is_weaker_mixed, le
 from gapoc.synth.mixed_rules import IntersectionScreen
 from gapoc.synth.normal_form import SAME, SEPARATOR
 from gapoc.synth.patterns import parse_key
-from gapoc.synth.search import (MixedTask, branch_candidates, evaluate_mixed, mechanism_numbers,
-                                mixed_pruning_disagreements)
+from gapoc.synth.mixed_search import MixedTask, evaluate_mixed, mixed_pruning_disagreements
+from gapoc.synth.search import branch_candidates, mechanism_numbers
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from synth_fixtures import synth_cache, synthesis  # noqa: E402,F401
