@@ -43,7 +43,9 @@ def whole4(synth_cache):
     return build_library(4, jobs=2)
 
 
-@pytest.mark.parametrize("targets", [[(3, 0)], [(0, 3)], TARGETS, [(1, 0)], [(3, 1)]])
+@pytest.mark.parametrize("targets", [[(3, 0)], [(0, 3)], [(3, 1)],
+                                     pytest.param(TARGETS, marks=pytest.mark.slow),
+                                     pytest.param([(1, 0)], marks=pytest.mark.slow)])
 def test_rules_first_keeps_what_the_whole_library_keeps(whole4, targets):
     ruled = build_library(4, jobs=1, cache=False, targets=targets)
     expected = tuple(k for k in whole4.kept

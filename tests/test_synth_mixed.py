@@ -43,7 +43,8 @@ RUNS = {"2T1R": {"max_joints": 3}, "3T1R": {"max_joints": 4, "branches": 4},
         "3T0R": {"max_joints": 3}, "1T2R": {"max_joints": 3}}
 
 
-@pytest.fixture(scope="module", params=sorted(RUNS))
+@pytest.fixture(scope="module", params=[pytest.param(t, marks=pytest.mark.slow) if t == "1T2R"
+                                        else t for t in sorted(RUNS)])
 def mixed_run(request, synthesis):
     target = request.param
     return target, synthesis(target, mixed=True, jobs=1, **RUNS[target])

@@ -5,11 +5,11 @@ The rules predict a branch's POC numbers from its pattern alone; the engine
 integer instances.  Two independent ways to the same numbers, compared on
 every default pattern with up to four joints (right angles between any two
 classes, up to four; the library's records, shared with the synthesis tests
-through the session cache), a sample of the default five-joint enumeration
-(all of it, 84 723 patterns, in the ``slow`` run), every helical pattern
-with up to four joints (``--with-helical``) and a sample with six joints;
-then the SOC units of YANG.md, the laws the rules must obey, and the input
-checks.
+through the session cache); in the ``slow`` run also the whole default
+five-joint enumeration (84 723 patterns) and a sample of it, every helical
+pattern with up to four joints (``--with-helical``) and a sample with six
+joints; then the SOC units of YANG.md, the laws the rules must obey, and the
+input checks.
 
 ``python bench/check_union_rules.py`` runs the same comparison on any
 enumeration (helical five-joint, six joints) outside the test suite.
@@ -87,6 +87,7 @@ def test_every_pattern_up_to_four_joints_agrees_with_the_engine(synth_cache):
     assert not bad, _report(bad)
 
 
+@pytest.mark.slow   # half a minute: the default run stays near six minutes
 def test_default_five_joint_sample_agrees_with_the_engine():
     """Every 97th five-joint pattern with up to four right angles (4 142 of 401 758, what
     ``--max-perpendicular 4`` enumerates; the default has one at five joints and is
@@ -111,6 +112,7 @@ def test_every_enumerated_branch_agrees_with_the_engine(synth_cache):
     assert not bad, _report(bad)
 
 
+@pytest.mark.slow   # half a minute: the default run stays near six minutes
 def test_every_helical_branch_up_to_four_joints_agrees_with_the_engine(synth_cache):
     # one right angle between any two classes (14 930 patterns; two: 25 877, minutes more)
     library = build_library(4, helical=True, max_perpendicular=1, jobs=2)
@@ -120,6 +122,7 @@ def test_every_helical_branch_up_to_four_joints_agrees_with_the_engine(synth_cac
     assert not bad, _report(bad)
 
 
+@pytest.mark.slow   # half a minute: the default run stays near six minutes
 def test_six_joint_sample_agrees_with_the_engine():
     keys = six_joint_sample()
     assert len(keys) > 500 and all(len(parse_key(k).kinds) == 6 for k in keys)
