@@ -463,11 +463,7 @@ def _rules_first_library(keys, store, compute, run, targets, allow_redundant, si
     def weaker_of(key):
         """The ties left to the engine, or every weaker pattern where the engine's record
         is not the rules' prediction (their comparisons do not hold there)."""
-        record = records[key]
-        numbers, text = verdicts[key]
-        agree = record.numbers == numbers and (
-            not texts_decide(numbers) or comparable_text(record.text) == text)
-        return judged[key] if agree else None
+        return judged[key] if _agrees(records[key], *verdicts[key]) else None
 
     kept, counts = _select(candidates, records, allow_redundant, weaker_of, store)
     by_rules = len(ties) - len(survivors)
@@ -505,14 +501,21 @@ def _engine_library(keys, store, compute, run, targets, allow_redundant, check_r
     return Library(records, kept, counts, disagreements)
 
 
+def _agrees(record, numbers, text) -> bool:
+    """Whether the engine's record is the rules' prediction: the same numbers and, where
+    the rules' texts decide (:func:`texts_decide`) and the record has a text, the same text."""
+    return record.numbers == numbers and (
+        not texts_decide(numbers) or not record.text or comparable_text(record.text) == text)
+
+
 def _disagreements(keys, records, predicted):
     """``(key, engine, rules)`` where the numbers differ, else where the texts differ
-    and decide (:func:`texts_decide`)."""
+    and decide (:func:`_agrees`)."""
     for key, (numbers, text) in zip(keys, predicted):
         record = records[key]
         if record.numbers != numbers:
             yield key, record.numbers, numbers
-        elif texts_decide(numbers) and record.text and comparable_text(record.text) != text:
+        elif not _agrees(record, numbers, text):
             yield key, record.text, text
 
 

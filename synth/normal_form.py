@@ -370,10 +370,12 @@ def collapse_rows(pairs):
         members[id(best[0])] = [e[0] for e in group]
     # a family and its special case have the same legs' joints (swaps keep them): compare
     # only rows of one such signature, in the order of ``kept``
+    signature = {id(entry[0]): (len(entry[2]), tuple(_joint_counts(entry[2])))
+                 for entry in kept}
     by_joints = {}
     for entry in kept:
-        by_joints.setdefault((len(entry[2]), tuple(_joint_counts(entry[2]))), []).append(entry)
-    families = {id(s[0]): [f for f in by_joints[(len(s[2]), tuple(_joint_counts(s[2])))]
+        by_joints.setdefault(signature[id(entry[0])], []).append(entry)
+    families = {id(s[0]): [f for f in by_joints[signature[id(s[0])]]
                            if f is not s and is_special_case(f[2], s[2])
                            and _is_mixed(f[0]) == _is_mixed(s[0])]
                 for s in kept}
