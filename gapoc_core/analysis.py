@@ -454,12 +454,17 @@ def report_problems(report: dict) -> list:
     return problems
 
 
-def analyze(mechanism: Mechanism, reference_point=None, *, at_configuration: bool = True) -> dict:
+def analyze(mechanism: Mechanism, reference_point=None, *, at_configuration: bool = True,
+            keep_twists: bool = False) -> dict:
     """Analyse a mechanism full-cycle and at its given pose (SPEC §3 keys).
 
     With ``at_configuration=False`` the exact values at the given pose are
     not computed (the synthesiser's verification needs only the full cycle)
-    and the key is absent.
+    and the key is absent.  With ``keep_twists`` the report also holds, under
+    ``_pose_twists``, the joint twists of every branch (float arrays, one row
+    per pair) at the generic pose the full-cycle answer was read at: the
+    synthesiser reads the actuation of another writing of the same chain
+    from them (:mod:`gapoc.synth.twins`).
     """
     chosen = False
     if reference_point is None:
@@ -507,6 +512,8 @@ def analyze(mechanism: Mechanism, reference_point=None, *, at_configuration: boo
     report["actuation"] = actuation
     report["coupling"] = coupling
     report["full_cycle"] = info
+    if keep_twists:
+        report["_pose_twists"] = [np.array(t, dtype=float) for t in full["_twists"]]
     problems = report_problems(report)
     if problems:
         raise InconsistentRecordError(f"{mechanism.name}: inconsistent analysis report: "

@@ -182,6 +182,11 @@ def summary_table(result, limit: int = 25) -> str:
                      f"{c['twin_rows']} other writings of {c['twin_groups']} chains in "
                      f"variants, {c['special_cases']} special cases under their family; "
                      f"{inactive} rows with inactive joints")
+    if "verified_in_full" in c:
+        differ = c["assembly_twin_disagreements"] + c["twin_prediction_disagreements"]
+        lines.append(f"  shared by the writings of a chain: {c['assemblies_read_from_a_twin']} "
+                     f"assemblies and {c['read_from_a_twin']} verifications read from another "
+                     f"writing; {differ} readings differ from their full computation")
     if "mixed_classes" in c:
         lines.append(f"  mixed: {c['mixed_classes']} POC classes of legs, "
                      f"{c['mixed_leg_sets']} class multisets tried, "

@@ -51,6 +51,7 @@ from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
 from .task_cache import TaskCache, cached_results
+from .twins import evaluate_sharing_twins, verify_sharing_twins
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
            "float_screen_numbers", "evaluate_assemblies", "verify_candidate",
@@ -219,8 +220,7 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     """
     key, a, b, n, allow_idle, expected = task
     pattern = parse_key(key)
-    options = sorted(assembly_options(pattern, prismatic=a < 3),
-                     key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
+    options = ordered_options(pattern, a)
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
@@ -228,6 +228,13 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
 
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle)
     return key, accepted, evaluated
+
+
+def ordered_options(pattern, a: int) -> list:
+    """The assembly options of ``pattern`` for a target with ``a`` translations, weakest
+    first (fewest conditions)."""
+    return sorted(assembly_options(pattern, prismatic=a < 3),
+                  key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
 
 
 def _memo(build):
@@ -319,7 +326,7 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     mechanism, structure, patterns = _build_candidate(key, assembly, n, expected)
     pattern = patterns[0]
     mechanism = mechanism.with_reference_point(choose_reference_point(mechanism))
-    report = analyze(mechanism, at_configuration=False)
+    report = analyze(mechanism, at_configuration=False, keep_twists=True)
     platform = report["platform"]
     target = target_name(a, b)
     problems = []
@@ -360,6 +367,10 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
         "_patterns": patterns,
         "_assembly": assembly,
         "_freedom": sum(br.freedom for br in mechanism.branches),
+        # the generic pose's twists, for the other writings of the chain (gapoc.synth.twins);
+        # None where the actuation is not chosen on them (rigid, constraint singular)
+        "_twists": None if mixed or not report["full_cycle"]["moved"]
+        or report["full_cycle"]["constraint_singular"] else report["_pose_twists"],
     }
     return row, mechanism
 
@@ -428,8 +439,10 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             return [result for chunk in chunks for result in chunk]
         return run
 
-    evaluated = cached_results(store, evaluate_assemblies, tasks,
-                               chunked_runner(_evaluate_chunk, 16, "assemblies"))
+    assembler = chunked_runner(_evaluate_chunk, 16, "assemblies")
+    evaluated, assembly_counts = evaluate_sharing_twins(
+        tasks, lambda tasks: cached_results(store, evaluate_assemblies, tasks, assembler),
+        ordered_options, check=check_rules)
     accepted = [(key, option) for key, options, _ in evaluated for option in options]
     assemblies_tried = sum(count for _, _, count in evaluated)
     seconds["assemblies"] = lap()
@@ -450,8 +463,10 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
                                            tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
-    results = cached_results(store, verify_candidate, verify_tasks,
-                             chunked_runner(_verify_chunk, 4, "verification"))
+    runner = chunked_runner(_verify_chunk, 4, "verification")
+    results, twin_counts = verify_sharing_twins(
+        verify_tasks, lambda tasks: cached_results(store, verify_candidate, tasks, runner),
+        check=check_rules)
     if store is not None:
         store.save()
     seconds["verification"] = lap()
@@ -468,6 +483,8 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             known_name(patterns, assembly, row["type"])
         row["leg_classes"] = leg_classes.get(row["_key"], "")
         row.pop("_freedom")
+        row.pop("_twists")
+        row.pop("_read_from", None)
         (rows if row["verified"] else rejected).append((row, mechanism))
     out_rows = []
     for index, (row, mechanism) in enumerate(rows + rejected, start=1):
@@ -481,6 +498,8 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                    "rejected_by_verification": len(rejected)})
     counts.update(mixed_counts)
     counts.update(normal_counts)
+    counts.update(twin_counts)
+    counts.update(assembly_counts)
     return SynthesisResult(name, out_rows[:len(rows)], out_rows[len(rows):], counts, mechanisms,
                            seconds, library.disagreements)
 

@@ -1,0 +1,290 @@
+"""Assembly and verification shared by the writings of one kinematic chain.
+
+A symmetric row and its twins (:mod:`gapoc.synth.normal_form`: another
+order of commuting joints, a C written as R∥P) are one mechanism.  Its
+full-cycle type, DOF, ξ and over-constraints are the chain's; what depends
+on the writing is the actuation (base joints first, in the writing's order)
+and with it the coupling degree and the practical score that picks the
+writing standing for the chain.
+
+So one writing of each chain, its *primary*, is verified in full, and the
+joint twists of the generic pose its answer was read at are kept.  For every
+other writing the axes are matched with the primary's by the commuting swaps
+that lead from one writing to the other (:func:`axis_permutation`).
+Commuting joints keep their spatial twists at every pose (their screws
+commute, so neither moves the other's axis), hence the other writing's
+twists at that pose are the primary's in another order, and its actuation is
+chosen on them as the full-cycle analysis chooses it
+(:func:`gapoc.rules.actuation.choose_actuation`, the same float span).  The
+writing the score then picks is verified in full as well, and its own
+actuation must be the predicted one.  Every writing of a chain is verified
+in full when the primary is rejected, when a prediction cannot be made (the
+actuators would fall in other legs than the primary's, which can change the
+coupling degree), or when a prediction proves wrong (counted as
+``twin_prediction_disagreements``).  With ``check`` every writing is verified
+in full and every prediction compared.
+
+The assembly stage is shared the same way, one step earlier: branch keys
+whose legs are one chain (the same normal leg, :func:`normal_leg`) have the
+same assemblies, class for class and concurrent group for group under the
+axis matching, so only the first key of each such set is assembled and the
+others' accepted options are read through :func:`map_options`
+(:func:`evaluate_sharing_twins`; with ``check`` every key is assembled and the
+readings compared, ``assembly_twin_disagreements``).
+
+Examples
+--------
+>>> from gapoc.synth.normal_form import leg_writing
+>>> from gapoc.synth.patterns import parse_key
+>>> axis_permutation(leg_writing(parse_key("R.P.P|0.0.1|||")),
+...                  leg_writing(parse_key("P.R.P|0.0.1|||")))
+(1, 0, 2)
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+import numpy as np
+
+from gapoc.floating import FloatSubspace
+from gapoc.rules.actuation import choose_actuation
+from gapoc.structure import joint_name
+
+from .assembly import assembly_text, assembly_words, structure_notation, structure_value
+from .normal_form import (_commute, _order, _swap, leg_writing, mechanism_key, mechanism_legs,
+                          normal_leg)
+from .patterns import parse_key, structure_text
+from .ranking import joints_per_leg, parallelograms
+
+__all__ = ["axis_permutation", "pair_labels", "predicted_row", "verify_sharing_twins",
+           "map_options", "evaluate_sharing_twins"]
+
+#: the pairs a joint letter of the notation stands for (see :func:`gapoc.mechanism.pairs_of`)
+_PAIR_SUFFIXES = {"C": ("r", "p"), "U": ("a", "b"), "S": ("x", "y", "z")}
+
+
+def axis_permutation(source, target):
+    """``origin``: the axis of writing ``source`` at each position of writing ``target``,
+    following commuting swaps (None when ``target`` is not in ``source``'s orbit).
+
+    Writings are :func:`gapoc.synth.normal_form.leg_writing` triples.
+    """
+    start = (tuple(source[0]), frozenset(source[1]), frozenset(source[2]))
+    goal = (tuple(target[0]), frozenset(target[1]), frozenset(target[2]))
+    seen, todo = {start}, [(start, tuple(range(len(start[0]))))]
+    while todo:
+        writing, origin = todo.pop()
+        if writing == goal:
+            return origin
+        for i in range(len(writing[0]) - 1):
+            if _commute(writing[0], writing[1], i):
+                swapped = _swap(writing, i)
+                if swapped not in seen:
+                    seen.add(swapped)
+                    moved = list(origin)
+                    moved[i], moved[i + 1] = moved[i + 1], moved[i]
+                    todo.append((swapped, tuple(moved)))
+    return None
+
+
+def pair_labels(pattern, n: int, option) -> list:
+    """The pair labels of every leg of the symmetric row, as its mechanism names them.
+
+    >>> from gapoc.synth.assembly import AssemblyChoice
+    >>> pair_labels(parse_key("R.P.P.P|0.0.1.2|||0-1"), 2, AssemblyChoice((), ()))
+    [['C11r', 'C11p', 'P12', 'P13'], ['C21r', 'C21p', 'P22', 'P23']]
+    """
+    structure = structure_value(pattern, n, option)
+    return [[joint_name(structure, b, j) + suffix
+             for j, letter in enumerate(branch.joints)
+             for suffix in _PAIR_SUFFIXES.get(letter, ("",))]
+            for b, branch in enumerate(structure.branches)]
+
+
+def _chosen(twists, labels):
+    """``(actuation text, actuators per leg)`` chosen on ``twists``; ``("", None)`` when
+    no set of pairs is valid."""
+    chosen = choose_actuation(twists, FloatSubspace.span)
+    if chosen is None:
+        return "", None
+    counts = tuple(sum(1 for b, _ in chosen if b == i) for i in range(len(twists)))
+    return ", ".join(labels[b][k] for b, k in chosen), counts
+
+
+def predicted_row(primary_row, primary_task, task):
+    """The row of ``task``'s writing read from the fully verified ``primary_row`` of
+    another writing of the same chain, or None when it cannot be read."""
+    twists = primary_row.get("_twists")
+    mine = parse_key(primary_task.key)
+    pattern = parse_key(task.key)
+    n = task.n
+    origin = axis_permutation(mechanism_legs([mine], primary_task.assembly)[0],
+                              mechanism_legs([pattern], task.assembly)[0])
+    if origin is None:
+        return None
+    row = dict(primary_row)
+    row.update({"structure": structure_notation(pattern, n, task.assembly),
+                "branch_structures": structure_text(pattern),
+                "assembly": assembly_words(pattern, task.assembly),
+                "assembly_symbols": assembly_text(pattern, task.assembly),
+                "_key": task.key, "_patterns": [pattern] * n, "_assembly": task.assembly,
+                "_twists": None, "_read_from": primary_row["structure"]})
+    if twists is None:                       # rigid or constraint singular: no actuation
+        return row if primary_row["actuation"] == "" else None
+    own, own_counts = _chosen(twists, pair_labels(mine, n, primary_task.assembly))
+    labels = pair_labels(pattern, n, task.assembly)
+    if own != primary_row["actuation"] or any(len(t) != len(origin) for t in twists) \
+            or any(len(leg) != len(origin) for leg in labels):
+        return None
+    actuation, counts = _chosen([np.asarray(t)[list(origin)] for t in twists], labels)
+    if counts != own_counts:
+        return None
+    row["actuation"] = actuation
+    return row
+
+
+def _static_order(task):
+    """The primary of a chain: the writing the score is likely to pick."""
+    row = {"branch_structures": structure_text(parse_key(task.key))}
+    return (3 * joints_per_leg(row) + 2 * parallelograms(row),
+            structure_notation(parse_key(task.key), task.n, task.assembly))
+
+
+def _same(full_row, predicted) -> bool:
+    keys = ("verified", "actuation", "coupling_degree", "dof", "type", "over_constraints")
+    return all(full_row[k] == predicted[k] for k in keys)
+
+
+def _chains(tasks):
+    """Task indices grouped by kinematic chain (a mixed task alone)."""
+    groups = {}
+    for i, task in enumerate(tasks):
+        if isinstance(task.key, tuple):
+            groups[("mixed", i)] = [i]
+            continue
+        legs = mechanism_legs([parse_key(task.key)] * task.n, task.assembly)
+        groups.setdefault(mechanism_key(legs), []).append(i)
+    return [sorted(members, key=lambda i: _static_order(tasks[i])) if len(members) > 1
+            else members for members in groups.values()]
+
+
+def verify_sharing_twins(tasks, verify, check: bool = False):
+    """``(results, counts)``: a ``(row, mechanism)`` for every task, as ``verify`` (a list
+    of tasks to their results, in full) gives it or read from a twin (mechanism None).
+
+    Counts: ``verified_in_full``, ``read_from_a_twin``, ``twin_prediction_disagreements``.
+    """
+    tasks = list(tasks)
+    chains = _chains(tasks)
+    if check:
+        full = dict(zip(range(len(tasks)), verify(tasks)))
+    else:
+        primaries = [members[0] for members in chains]
+        full = dict(zip(primaries, verify([tasks[i] for i in primaries])))
+    predicted, second = {}, []
+    for members in chains:
+        primary, others = members[0], members[1:]
+        if not others:
+            continue
+        row = full[primary][0]
+        reads = {i: predicted_row(row, tasks[primary], tasks[i]) for i in others} \
+            if row["verified"] else {}
+        if len(reads) < len(others) or any(r is None for r in reads.values()):
+            second.extend(i for i in others if i not in full)
+            continue
+        predicted.update(reads)
+        best = min(members, key=lambda i: _order(full[i][0] if i in full else reads[i]))
+        if best not in full:
+            second.append(best)
+    full.update(zip(second, verify([tasks[i] for i in second])))
+    wrong = [i for i in predicted if i in full and not _same(full[i][0], predicted[i])]
+    if wrong and not check:
+        chain_of = {i: members for members in chains for i in members}
+        again = sorted({i for w in wrong for i in chain_of[w] if i not in full})
+        full.update(zip(again, verify([tasks[i] for i in again])))
+    results = [full[i] if i in full else (predicted[i], None) for i in range(len(tasks))]
+    counts = {"verified_in_full": len(full), "read_from_a_twin": len(tasks) - len(full),
+              "twin_prediction_disagreements": len(wrong)}
+    return results, counts
+
+
+def map_options(accepted, primary_task, task, options_of):
+    """The options of ``task``'s key that are ``accepted`` (options of ``primary_task``'s key,
+    one chain of legs) under the axis matching, in ``options_of(pattern, a)`` order; None
+    when an option has no counterpart.
+
+    >>> from gapoc.synth.assembly import AssemblyChoice, assembly_options
+    >>> from gapoc.synth.search import AssemblyTask
+    >>> first = AssemblyTask("R.P.P|0.0.1|||", 2, 1, 3, False, None)
+    >>> second = AssemblyTask("P.R.P|0.0.1|||", 2, 1, 3, False, None)
+    >>> option = AssemblyChoice(((0, "parallel"), (1, "general")), ())
+    >>> map_options([option], first, second, lambda p, a: assembly_options(p))
+    [AssemblyChoice(directions=((0, 'parallel'), (1, 'general')), centres=())]
+    """
+    source, target = parse_key(primary_task.key), parse_key(task.key)
+    origin = axis_permutation(leg_writing(source), leg_writing(target))
+    if origin is None:
+        return None
+    classes = {}
+    for p, axis in enumerate(origin):
+        if classes.setdefault(source.classes[axis], target.classes[p]) != target.classes[p]:
+            return None
+    if len(set(classes.values())) != len(classes):
+        return None
+    position = {axis: p for p, axis in enumerate(origin)}
+    target_groups = {tuple(sorted(g)): k for k, g in enumerate(target.concurrent)}
+    groups = {g: target_groups.get(tuple(sorted(position[a] for a in group)))
+              for g, group in enumerate(source.concurrent)}
+    options = options_of(target, task.a)
+    by_value = {(frozenset(o.directions), frozenset(o.centres)): o for o in options}
+    out = []
+    for option in accepted:
+        if any(getattr(option, f.name) for f in fields(option)
+               if f.name not in ("directions", "centres")):
+            return None                  # a kind of option this matching does not know
+        if any(groups[g] is None for g, _ in option.centres):
+            return None
+        found = by_value.get((frozenset((classes[c], cond) for c, cond in option.directions),
+                              frozenset((groups[g], cond) for g, cond in option.centres)))
+        if found is None:
+            return None
+        out.append(found)
+    order = {o: i for i, o in enumerate(options)}
+    return sorted(out, key=order.get)
+
+
+def evaluate_sharing_twins(tasks, evaluate, options_of, check: bool = False):
+    """``(results, counts)``: ``(key, accepted options, evaluated)`` for every
+    :class:`~gapoc.synth.search.AssemblyTask`, as ``evaluate`` (a list of tasks to their
+    results) gives it or read from the first key of the same legs (evaluated 0).
+
+    Counts: ``assembled_in_full``, ``assemblies_read_from_a_twin``,
+    ``assembly_twin_disagreements``.
+    """
+    tasks = list(tasks)
+    chains = {}
+    for i, task in enumerate(tasks):
+        legs = normal_leg(*leg_writing(parse_key(task.key)))
+        chains.setdefault((legs,) + tuple(task[1:]), []).append(i)
+    if check:
+        full = dict(zip(range(len(tasks)), evaluate(tasks)))
+    else:
+        primaries = [members[0] for members in chains.values()]
+        full = dict(zip(primaries, evaluate([tasks[i] for i in primaries])))
+    read, missing = {}, []
+    for members in chains.values():
+        primary = members[0]
+        for i in members[1:]:
+            mapped = map_options(full[primary][1], tasks[primary], tasks[i], options_of)
+            if mapped is not None:
+                read[i] = (tasks[i].key, mapped, 0)
+            elif i not in full:
+                missing.append(i)
+    full.update(zip(missing, evaluate([tasks[i] for i in missing])))
+    wrong = [i for i in read if i in full and list(full[i][1]) != read[i][1]]
+    results = [full[i] if i in full else read[i] for i in range(len(tasks))]
+    counts = {"assembled_in_full": len(full),
+              "assemblies_read_from_a_twin": len(tasks) - len(full),
+              "assembly_twin_disagreements": len(wrong)}
+    return results, counts
