@@ -320,13 +320,18 @@ def _order(row):
 
 
 def _twin_groups(entries):
-    """Entries ``(row, mechanism, legs)`` grouped by key, each group split again
-    by graph isomorphism (the two must agree; the split is a safeguard)."""
+    """Entries ``(row, mechanism, legs)`` grouped by key; a group of mixed rows is split
+    again by graph isomorphism (the two must agree; the split is a safeguard).  The legs
+    of a symmetric row are one writing repeated, so its graph is built from its key
+    alone: one key, one graph."""
     by_key = {}
     for entry in entries:
         by_key.setdefault((_is_mixed(entry[0]), mechanism_key(entry[2])), []).append(entry)
     groups = []
-    for members in by_key.values():
+    for (mixed, _), members in by_key.items():
+        if not mixed:
+            groups.append(members)
+            continue
         split = []
         for entry in members:
             graph = topology_graph(entry[2])

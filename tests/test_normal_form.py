@@ -7,6 +7,7 @@ across legs, special cases, and the columns of a real synthesis.
 
 from __future__ import annotations
 
+import itertools
 import sys
 from pathlib import Path
 
@@ -104,6 +105,27 @@ def test_a_symmetric_row_and_a_mixed_row_of_one_leg_are_one_mechanism():
     symmetric = mechanism_legs([leg] * 3, AssemblyChoice(((1, "parallel"),), ()))
     mixed = mechanism_legs([leg] * 3, MixedAssembly.uniform([leg] * 3, "parallel"))
     assert same_mechanism(topology_graph(symmetric), topology_graph(mixed))
+
+
+def test_a_symmetric_key_is_its_graph():
+    """collapse_rows groups symmetric rows by key alone: on every kept pattern up to three
+    joints (general and every-class-∥ assemblies), one key means isomorphic graphs and
+    two keys graphs that are not."""
+    from gapoc.synth.library import build_library
+
+    library = build_library(3, cache=False)
+    rows = []
+    for key in library.kept:
+        pattern = parse_key(key)
+        for condition in ("general", "parallel"):
+            choice = AssemblyChoice(tuple((c, condition) for c in sorted(set(pattern.classes))),
+                                    ())
+            legs = mechanism_legs([pattern] * 3, choice)
+            rows.append((mechanism_key(legs), topology_graph(legs), sorted(pattern.kinds)))
+    assert len({key for key, _, _ in rows}) < len(rows)       # some writings are twins
+    for (key1, graph1, joints1), (key2, graph2, joints2) in itertools.combinations(rows, 2):
+        if joints1 == joints2:                  # other joints: other edge kinds, no match
+            assert (key1 == key2) == same_mechanism(graph1, graph2), (key1, key2)
 
 
 # --- special cases -----------------------------------------------------------
