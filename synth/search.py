@@ -466,7 +466,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     runner = chunked_runner(_verify_chunk, 4, "verification")
     results, twin_counts = verify_sharing_twins(
         verify_tasks, lambda tasks: cached_results(store, verify_candidate, tasks, runner),
-        check=check_rules)
+        check=check_rules, store=store)
     if store is not None:
         store.save()
     seconds["verification"] = lap()

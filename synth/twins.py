@@ -112,14 +112,18 @@ def _chosen(twists, labels):
     return ", ".join(labels[b][k] for b, k in chosen), counts
 
 
-def predicted_row(primary_row, primary_task, task):
+def predicted_row(primary_row, primary_task, task, own=None):
     """The row of ``task``'s writing read from the fully verified ``primary_row`` of
-    another writing of the same chain, or None when it cannot be read."""
+    another writing of the same chain, or None when it cannot be read.
+
+    ``own``: the primary's actuation chosen on its twists (:func:`_own_choice`), when
+    the caller reads several writings from one primary.
+    """
     twists = primary_row.get("_twists")
-    mine = parse_key(primary_task.key)
     pattern = parse_key(task.key)
     n = task.n
-    origin = axis_permutation(mechanism_legs([mine], primary_task.assembly)[0],
+    origin = axis_permutation(mechanism_legs([parse_key(primary_task.key)],
+                                             primary_task.assembly)[0],
                               mechanism_legs([pattern], task.assembly)[0])
     if origin is None:
         return None
@@ -132,9 +136,9 @@ def predicted_row(primary_row, primary_task, task):
                 "_twists": None, "_read_from": primary_row["structure"]})
     if twists is None:                       # rigid or constraint singular: no actuation
         return row if primary_row["actuation"] == "" else None
-    own, own_counts = _chosen(twists, pair_labels(mine, n, primary_task.assembly))
+    own_text, own_counts = own if own is not None else _own_choice(primary_row, primary_task)
     labels = pair_labels(pattern, n, task.assembly)
-    if own != primary_row["actuation"] or any(len(t) != len(origin) for t in twists) \
+    if own_text != primary_row["actuation"] or any(len(t) != len(origin) for t in twists) \
             or any(len(leg) != len(origin) for leg in labels):
         return None
     actuation, counts = _chosen([np.asarray(t)[list(origin)] for t in twists], labels)
@@ -142,6 +146,28 @@ def predicted_row(primary_row, primary_task, task):
         return None
     row["actuation"] = actuation
     return row
+
+
+def _own_choice(primary_row, primary_task):
+    """The primary's actuation chosen again on its kept twists (it must be its own)."""
+    if primary_row.get("_twists") is None:
+        return "", None
+    return _chosen(primary_row["_twists"],
+                   pair_labels(parse_key(primary_task.key), primary_task.n,
+                               primary_task.assembly))
+
+
+def _read_twins(primary_row, primary_task, tasks, store):
+    """:func:`predicted_row` for every task of ``tasks``, kept in ``store`` (the task
+    cache: a warm run reads them) under ``("twin reading", primary task, task)``."""
+    keys = [("twin reading", primary_task, task) for task in tasks]
+    if store is not None and all(k in store.results for k in keys):
+        return [store.results[k] for k in keys]
+    own = _own_choice(primary_row, primary_task)
+    rows = [predicted_row(primary_row, primary_task, task, own) for task in tasks]
+    if store is not None:
+        store.update(zip(keys, rows))
+    return rows
 
 
 def _static_order(task):
@@ -169,9 +195,10 @@ def _chains(tasks):
             else members for members in groups.values()]
 
 
-def verify_sharing_twins(tasks, verify, check: bool = False):
+def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
     """``(results, counts)``: a ``(row, mechanism)`` for every task, as ``verify`` (a list
-    of tasks to their results, in full) gives it or read from a twin (mechanism None).
+    of tasks to their results, in full) gives it or read from a twin (mechanism None);
+    ``store``: the task cache that keeps the readings.
 
     Counts: ``verified_in_full``, ``read_from_a_twin``, ``twin_prediction_disagreements``.
     """
@@ -188,8 +215,8 @@ def verify_sharing_twins(tasks, verify, check: bool = False):
         if not others:
             continue
         row = full[primary][0]
-        reads = {i: predicted_row(row, tasks[primary], tasks[i]) for i in others} \
-            if row["verified"] else {}
+        reads = dict(zip(others, _read_twins(row, tasks[primary], [tasks[i] for i in others],
+                                             store))) if row["verified"] else {}
         if len(reads) < len(others) or any(r is None for r in reads.values()):
             second.extend(i for i in others if i not in full)
             continue

@@ -58,8 +58,8 @@ def test_pair_labels_are_the_mechanisms(key):
 
 def _run(target, check=False, **options):
     if check:
-        def every_writing(tasks, verify, check=False):
-            return twins.verify_sharing_twins(tasks, verify, check=True)
+        def every_writing(tasks, verify, check=False, store=None):
+            return twins.verify_sharing_twins(tasks, verify, check=True, store=store)
 
         def every_key(tasks, evaluate, options_of, check=False):
             return twins.evaluate_sharing_twins(tasks, evaluate, options_of, check=True)
@@ -88,8 +88,8 @@ def test_a_wrong_prediction_is_caught_and_the_chain_verified_in_full(monkeypatch
     true_rows = _run("3T0R", max_joints=3).rows
     predict = twins.predicted_row
 
-    def better_than_it_is(primary_row, primary_task, task):
-        row = predict(primary_row, primary_task, task)
+    def better_than_it_is(*arguments):
+        row = predict(*arguments)
         if row is not None:                # a score better than the primary's
             row["over_constraints"] = int(row["over_constraints"]) - 1
         return row
