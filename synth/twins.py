@@ -7,21 +7,26 @@ on the writing is the actuation (base joints first, in the writing's order)
 and with it the coupling degree and the practical score that picks the
 writing standing for the chain.
 
-So one writing of each chain, its *primary*, is verified in full, and the
-joint twists of the generic pose its answer was read at are kept.  For every
-other writing the axes are matched with the primary's by the commuting swaps
+So two writings of each chain are verified in full (two independent generic
+instances), and the joint twists of the generic pose the first one's (the
+*primary's*) answer was read at are kept.  For every other writing the axes
+are matched with the primary's by the commuting swaps
 that lead from one writing to the other (:func:`axis_permutation`).
 Commuting joints keep their spatial twists at every pose (their screws
 commute, so neither moves the other's axis), hence the other writing's
 twists at that pose are the primary's in another order, and its actuation is
 chosen on them as the full-cycle analysis chooses it
 (:func:`gapoc.rules.actuation.choose_actuation`, the same float span).  The
-writing the score then picks is verified in full as well, and its own
-actuation must be the predicted one.  Every writing of a chain is verified
-in full when the primary is rejected, when a prediction cannot be made (the
-actuators would fall in other legs than the primary's, which can change the
-coupling degree), or when a prediction proves wrong (counted as
-``twin_prediction_disagreements``).  With ``check`` every writing is verified
+second writing's full verification must be its reading, and the writing the
+score then picks is verified in full as well and must be its reading too.
+Every writing of a chain is verified in full, as without sharing, when the
+primary is rejected, when a reading cannot be made (the actuators would fall
+in other legs than the primary's, which can change the coupling degree), or
+when a reading proves wrong (counted as ``twin_prediction_disagreements``).
+Readings do go wrong: an instance with small integer coordinates can carry a
+relation across legs that no one stated (two legs' constraint couples
+parallel: a loop of rank 5, one over-constraint more and no valid actuation),
+and the second instance is what catches it.  With ``check`` every writing is verified
 in full and every prediction compared.
 
 The assembly stage is shared the same way, one step earlier: branch keys
@@ -200,16 +205,18 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
     of tasks to their results, in full) gives it or read from a twin (mechanism None);
     ``store``: the task cache that keeps the readings.
 
-    Counts: ``verified_in_full``, ``read_from_a_twin``, ``twin_prediction_disagreements``.
+    The first two writings of every chain are verified in full: two independent generic
+    instances.  The others are read from the first only when the second's full
+    verification is its reading; else (an instance of the chain is not generic: a loop
+    of lower rank, a rejected writing) every writing of the chain is verified in full,
+    as without sharing.  Counts: ``verified_in_full``, ``read_from_a_twin``,
+    ``twin_prediction_disagreements`` (writings verified in full whose reading differs).
     """
     tasks = list(tasks)
     chains = _chains(tasks)
-    if check:
-        full = dict(zip(range(len(tasks)), verify(tasks)))
-    else:
-        primaries = [members[0] for members in chains]
-        full = dict(zip(primaries, verify([tasks[i] for i in primaries])))
-    predicted, second = {}, []
+    first = list(range(len(tasks))) if check else [i for c in chains for i in c[:2]]
+    full = dict(zip(first, verify([tasks[i] for i in first])))
+    readings, more = {}, []
     for members in chains:
         primary, others = members[0], members[1:]
         if not others:
@@ -217,20 +224,22 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
         row = full[primary][0]
         reads = dict(zip(others, _read_twins(row, tasks[primary], [tasks[i] for i in others],
                                              store))) if row["verified"] else {}
-        if len(reads) < len(others) or any(r is None for r in reads.values()):
-            second.extend(i for i in others if i not in full)
+        readable = len(reads) == len(others) and all(r is not None for r in reads.values())
+        if readable:
+            readings.update(reads)
+        if not readable or not _same(full[others[0]][0], reads[others[0]]):
+            more.extend(i for i in others if i not in full)
             continue
-        predicted.update(reads)
         best = min(members, key=lambda i: _order(full[i][0] if i in full else reads[i]))
         if best not in full:
-            second.append(best)
-    full.update(zip(second, verify([tasks[i] for i in second])))
-    wrong = [i for i in predicted if i in full and not _same(full[i][0], predicted[i])]
+            more.append(best)
+    full.update(zip(more, verify([tasks[i] for i in more])))
+    wrong = [i for i in readings if i in full and not _same(full[i][0], readings[i])]
     if wrong and not check:
         chain_of = {i: members for members in chains for i in members}
         again = sorted({i for w in wrong for i in chain_of[w] if i not in full})
         full.update(zip(again, verify([tasks[i] for i in again])))
-    results = [full[i] if i in full else (predicted[i], None) for i in range(len(tasks))]
+    results = [full[i] if i in full else (readings[i], None) for i in range(len(tasks))]
     counts = {"verified_in_full": len(full), "read_from_a_twin": len(tasks) - len(full),
               "twin_prediction_disagreements": len(wrong)}
     return results, counts

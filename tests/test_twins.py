@@ -71,7 +71,7 @@ def _run(target, check=False, **options):
     return search.synthesize(target, cache=False, **options)
 
 
-@pytest.mark.parametrize("target, joints", [("3T0R", 3), ("1T0R", 3), ("2T1R", 3)])
+@pytest.mark.parametrize("target, joints", [("3T0R", 3), ("1T0R", 3), ("2T0R", 3)])
 def test_rows_read_from_a_twin_are_the_full_verification(target, joints):
     shared = _run(target, max_joints=joints)
     full = _run(target, check=True, max_joints=joints)
