@@ -7,6 +7,10 @@ full verification of every writing gives, and a wrong prediction is caught.
 
 from __future__ import annotations
 
+import os
+import sys
+from pathlib import Path
+
 import pytest
 
 from gapoc.mechanism import branch_pairs
@@ -15,6 +19,9 @@ from gapoc.synth.assembly import AssemblyChoice, build_parallel_mechanism
 from gapoc.synth.normal_form import leg_writing
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.twins import axis_permutation, pair_labels
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from synth_fixtures import synth_cache  # noqa: E402,F401
 
 
 def _writing(key):
@@ -57,6 +64,9 @@ def test_pair_labels_are_the_mechanisms(key):
 
 
 def _run(target, check=False, **options):
+    """A synthesis with every writing shared (default) or computed in full (``check``),
+    on the session's library cache when the test asks for ``synth_cache``."""
+    options.setdefault("cache", "GAPOC_CACHE" in os.environ)
     if check:
         def every_writing(tasks, verify, check=False, store=None):
             return twins.verify_sharing_twins(tasks, verify, check=True, store=store)
@@ -67,12 +77,15 @@ def _run(target, check=False, **options):
         with pytest.MonkeyPatch.context() as patch:
             patch.setattr(search, "verify_sharing_twins", every_writing)
             patch.setattr(search, "evaluate_sharing_twins", every_key)
-            return search.synthesize(target, cache=False, **options)
-    return search.synthesize(target, cache=False, **options)
+            return search.synthesize(target, **options)
+    return search.synthesize(target, **options)
 
 
-@pytest.mark.parametrize("target, joints", [("3T0R", 3), ("1T0R", 3), ("2T0R", 3)])
-def test_rows_read_from_a_twin_are_the_full_verification(target, joints):
+@pytest.mark.parametrize("target, joints", [
+    ("3T0R", 3), ("2T0R", 3),
+    pytest.param("1T0R", 3, marks=pytest.mark.slow),
+    pytest.param("3T0R", 4, marks=pytest.mark.slow)])
+def test_rows_read_from_a_twin_are_the_full_verification(target, joints, synth_cache):
     shared = _run(target, max_joints=joints)
     full = _run(target, check=True, max_joints=joints)
     assert shared.counts["read_from_a_twin"] > 0                  # the test can fail
@@ -85,7 +98,7 @@ def test_rows_read_from_a_twin_are_the_full_verification(target, joints):
 
 
 def test_a_wrong_prediction_is_caught_and_the_chain_verified_in_full(monkeypatch):
-    true_rows = _run("3T0R", max_joints=3).rows
+    true_rows = _run("3T0R", max_joints=3, cache=False).rows
     predict = twins.predicted_row
 
     def better_than_it_is(*arguments):
@@ -95,7 +108,7 @@ def test_a_wrong_prediction_is_caught_and_the_chain_verified_in_full(monkeypatch
         return row
 
     monkeypatch.setattr(twins, "predicted_row", better_than_it_is)
-    caught = _run("3T0R", max_joints=3)
+    caught = _run("3T0R", max_joints=3, cache=False)
     assert caught.counts["twin_prediction_disagreements"] > 0
     assert caught.rows == true_rows
 
@@ -105,5 +118,5 @@ def test_a_wrong_assembly_reading_is_listed_by_the_check(monkeypatch):
         return []
 
     monkeypatch.setattr(twins, "map_options", nothing_accepted)
-    checked = _run("3T0R", check=True, max_joints=3)
+    checked = _run("3T0R", check=True, max_joints=3, cache=False)
     assert checked.counts["assembly_twin_disagreements"] > 0
