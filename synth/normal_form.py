@@ -345,6 +345,29 @@ def _twin_groups(entries):
     return groups
 
 
+def _symmetric_families(entries):
+    """For every symmetric entry, the entries it is a special case of
+    (:func:`is_special_case` on legs that are one writing repeated: a writing of the
+    special leg with the family's normal word has strictly more leg atoms and at least
+    its assembly atoms), found through an index of the families by normal word."""
+    by_word = {}
+    for entry in entries:
+        word, leg, assembly = normal_leg(*entry[2][0])
+        by_word.setdefault((len(entry[2]), word), []).append(
+            (entry, frozenset(leg), frozenset(assembly)))
+    families = {}
+    for special in entries:
+        found, seen = [], set()
+        for word, leg, assembly in orbit(*special[2][0]):
+            for family, family_leg, family_assembly in by_word.get((len(special[2]), word), ()):
+                if family is not special and id(family[0]) not in seen \
+                        and family_leg < leg and family_assembly <= assembly:
+                    seen.add(id(family[0]))
+                    found.append(family)
+        families[id(special[0])] = found
+    return families
+
+
 def collapse_rows(pairs):
     """One row per kinematic chain among the verified rows of ``pairs``.
 
@@ -373,22 +396,25 @@ def collapse_rows(pairs):
             best[0]["variants"] = SEPARATOR.join(str(e[0]["structure"]) for e in group[1:])
         kept.append(best)
         members[id(best[0])] = [e[0] for e in group]
-    # a family and its special case have the same legs' joints (swaps keep them): compare
-    # only rows of one such signature, in the order of ``kept``
+    # symmetric rows through an index by normal word; a family and its mixed special case
+    # have the same legs' joints (swaps keep them): compare only rows of one such signature
+    families = _symmetric_families([e for e in kept if not _is_mixed(e[0])])
+    mixed_rows = [e for e in kept if _is_mixed(e[0])]
     signature = {id(entry[0]): (len(entry[2]), tuple(_joint_counts(entry[2])))
-                 for entry in kept}
+                 for entry in mixed_rows}
     by_joints = {}
-    for entry in kept:
+    for entry in mixed_rows:
         by_joints.setdefault(signature[id(entry[0])], []).append(entry)
-    families = {id(s[0]): [f for f in by_joints[signature[id(s[0])]]
-                           if f is not s and is_special_case(f[2], s[2])
-                           and _is_mixed(f[0]) == _is_mixed(s[0])]
-                for s in kept}
+    families.update({id(s[0]): [f for f in by_joints[signature[id(s[0])]]
+                                if f is not s and is_special_case(f[2], s[2])]
+                     for s in mixed_rows})
     specials = {key for key, found in families.items() if found}
+    below = {key: {id(f[0]) for f in found} for key, found in families.items()}
     listed = {}
     for special in sorted(kept, key=lambda entry: _order(entry[0])):
         found = families[id(special[0])]
-        weakest = [f for f in found if not any(is_special_case(g[2], f[2]) for g in found)]
+        # a family that is itself a special case of another found one is not the weakest
+        weakest = [f for f in found if not any(id(g[0]) in below[id(f[0])] for g in found)]
         writings = [str(special[0]["structure"])] + \
             [t for t in special[0]["variants"].split(SEPARATOR) if t]
         name = _known_name(members[id(special[0])])
