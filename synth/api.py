@@ -21,7 +21,7 @@ True
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field, make_dataclass
+from dataclasses import dataclass, field, make_dataclass, replace
 from types import MappingProxyType
 from typing import Any, Mapping, Sequence
 
@@ -180,7 +180,10 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     joints, 1 for longer ones), ``joint_types``, ``check_rules`` (the
     engine on every branch pattern, disagreements with Yang's rules listed by
     :meth:`Catalogue.summary` and ``Catalogue.disagreements``).  An unknown
-    option is refused by name.
+    option is refused by name.  With ``cache`` (and no ``check_rules``) the whole
+    result is kept in ``$GAPOC_CACHE`` and read back by the same targets and options
+    (``jobs``, ``backend``, ``scheduler`` and ``progress`` aside, which change how it
+    runs, not what it finds); its stage ``seconds`` are then 0.
 
     >>> synthesize("3T0R", max_joint=3)
     Traceback (most recent call last):
@@ -200,6 +203,9 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     settings["joint_types"] = tuple(settings["joint_types"])
     names = target_names(target)
     _check_options(settings)
+    store, key, held = _catalogue_store(names, settings)
+    if held is not None:
+        return _catalogue([rank_result(result) for result in held])
     # one library for the union of the targets: the rules choose once, the engine runs once
     started = time.perf_counter()
     library = build_library(
@@ -212,7 +218,38 @@ def synthesize(target: str | Sequence[str], **options: Any) -> Catalogue:
     built = round(time.perf_counter() - started, 3)
     results = [run(name, **settings, library=library) for name in names]
     results[0].seconds["library"] = built        # the one library, built before the first
+    if store is not None:
+        store.update([(key, results)])
+        store.save()
     return _catalogue([rank_result(result) for result in results])
+
+
+#: options that change how a synthesis runs, never what it finds (the same files for every
+#: ``jobs`` and backend, with or without a progress bar)
+_HOW_NOT_WHAT = ("jobs", "backend", "scheduler", "progress", "cache")
+
+
+def _catalogue_store(names, settings):
+    """``(store, key, results)``: the cache of whole syntheses (``TaskCache`` of kind
+    ``catalogues``, keyed by the targets and every option that decides the rows; the file
+    is named by the code's digest) and what it holds for this command (None: not held).
+
+    Not used with ``cache=False`` or ``check_rules`` (a check computes everything).
+    """
+    if not settings["cache"] or settings["check_rules"]:
+        return None, None, None
+    from .library import cache_directory
+    from .task_cache import TaskCache
+
+    key = ("catalogue", tuple(names),
+           tuple(sorted((k, repr(v)) for k, v in settings.items() if k not in _HOW_NOT_WHAT)))
+    store = TaskCache(cache_directory(), kind="catalogues")
+    held = store.results.get(key)
+    if held is None:
+        return store, key, None
+    # the stages took no time in this run: the whole result was read
+    return store, key, [replace(result, seconds={stage: 0.0 for stage in result.seconds})
+                        for result in held]
 
 
 def _check_options(settings) -> None:

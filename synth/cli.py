@@ -65,7 +65,7 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--backend", type=click.Choice(["loky", "dask"]), default="loky",
               show_default=True)
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
-@click.option("--no-cache", is_flag=True, help="Recompute everything: branch library, per-task results, sketches.")
+@click.option("--no-cache", is_flag=True, help="Recompute everything: branch library, per-task results, sketches, the whole result.")
 @click.option("--max-perpendicular", type=int, default=None, metavar="N",
               help="Most right angles (perpendicular class pairs, any two classes) per branch "
                    "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")

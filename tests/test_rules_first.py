@@ -190,6 +190,8 @@ def test_a_warm_run_reads_everything_and_writes_the_same(tmp_path, monkeypatch):
     def refuse(*_):
         raise AssertionError("a warm run computed a task again")
 
+    for whole in (tmp_path / "cache").glob("catalogues-*.pickle"):
+        whole.unlink()                  # the tasks' cache, not the whole catalogue's
     monkeypatch.setattr(search, "evaluate_assemblies", refuse)
     monkeypatch.setattr(search, "verify_candidate", refuse)
     monkeypatch.setattr(library, "enumerate_patterns", refuse)     # the selection is cached
@@ -197,6 +199,35 @@ def test_a_warm_run_reads_everything_and_writes_the_same(tmp_path, monkeypatch):
     warm.write(tmp_path / "warm", page=False)
     assert folder_bytes(tmp_path / "cold") == folder_bytes(tmp_path / "warm")
     assert warm.counts_by_target == cold.counts_by_target
+
+
+def test_a_warm_command_reads_the_whole_catalogue(tmp_path, monkeypatch):
+    """The same targets and options again (other jobs) read the whole synthesis; another
+    option computes."""
+    monkeypatch.setenv("GAPOC_CACHE", str(tmp_path / "cache"))
+    cold = synthesize("3T0R", max_joints=3, jobs=1)
+    cold.write(tmp_path / "cold", page=False)
+    computed = []
+    real = search.synthesize
+
+    def counted(*arguments, **options):
+        computed.append(arguments)
+        return real(*arguments, **options)
+
+    def refuse(*_, **__):
+        raise AssertionError("a warm command built the library")
+
+    monkeypatch.setattr(search, "synthesize", counted)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(library, "build_library", refuse)
+        warm = synthesize("3T0R", max_joints=3, jobs=2)
+    warm.write(tmp_path / "warm", page=False)
+    assert computed == []
+    assert folder_bytes(tmp_path / "cold") == folder_bytes(tmp_path / "warm")
+    assert warm.counts == cold.counts
+    assert all(t == 0.0 for t in warm.seconds_by_target["3T0R"].values())
+    other = synthesize("3T0R", max_joints=3, jobs=1, allow_idle=True)
+    assert computed and other.counts["accepted"] >= cold.counts["accepted"]
 
 
 def test_a_warm_page_draws_nothing_again(tmp_path, monkeypatch):
