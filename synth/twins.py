@@ -27,15 +27,16 @@ Readings do go wrong: an instance with small integer coordinates can carry a
 relation across legs that no one stated (two legs' constraint couples
 parallel: a loop of rank 5, one over-constraint more and no valid actuation),
 and the second instance is what catches it.  With ``check`` every writing is verified
-in full and every prediction compared.
+in full as well and every reading compared with it; the rows stay those of the
+sharing, so ``--check-rules`` writes the same files as the default run.
 
 The assembly stage is shared the same way, one step earlier: branch keys
 whose legs are one chain (the same normal leg, :func:`normal_leg`) have the
 same assemblies, class for class and concurrent group for group under the
 axis matching, so only the first key of each such set is assembled and the
 others' accepted options are read through :func:`map_options`
-(:func:`evaluate_sharing_twins`; with ``check`` every key is assembled and the
-readings compared, ``assembly_twin_disagreements``).
+(:func:`evaluate_sharing_twins`; with ``check`` every key is assembled too and
+the readings compared, ``assembly_twin_disagreements``).
 
 Examples
 --------
@@ -200,7 +201,22 @@ def _chains(tasks):
             else members for members in groups.values()]
 
 
-def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
+def _runner(tasks, compute, check):
+    """``(run, every)``: ``run(indices)`` gives the results of those tasks, by ``compute``
+    (a list of tasks to their results) or, with ``check``, from ``every``: all tasks
+    computed in full up front."""
+    every = dict(enumerate(compute(tasks))) if check else None
+
+    def run(indices):
+        indices = list(indices)
+        if not indices:
+            return []
+        return [every[i] for i in indices] if check else compute([tasks[i] for i in indices])
+
+    return run, every
+
+
+def verify_sharing_twins(tasks, verify, check: bool = False, store=None, share: bool = True):
     """``(results, counts)``: a ``(row, mechanism)`` for every task, as ``verify`` (a list
     of tasks to their results, in full) gives it or read from a twin (mechanism None);
     ``store``: the task cache that keeps the readings.
@@ -209,13 +225,21 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
     instances.  The others are read from the first only when the second's full
     verification is its reading; else (an instance of the chain is not generic: a loop
     of lower rank, a rejected writing) every writing of the chain is verified in full,
-    as without sharing.  Counts: ``verified_in_full``, ``read_from_a_twin``,
-    ``twin_prediction_disagreements`` (writings verified in full whose reading differs).
+    as without sharing.  With ``check`` every writing is verified in full as well and
+    every reading compared, the results staying those of the sharing (one output for
+    both); ``share=False`` verifies every writing and returns that.  Counts:
+    ``verified_in_full`` (by the sharing), ``read_from_a_twin``,
+    ``twin_prediction_disagreements`` (readings that differ from their writing's full
+    verification: among the writings verified by the sharing, or all with ``check``).
     """
     tasks = list(tasks)
+    if not share:
+        return list(verify(tasks)), {"verified_in_full": len(tasks), "read_from_a_twin": 0,
+                                     "twin_prediction_disagreements": 0}
+    run, every = _runner(tasks, verify, check)
     chains = _chains(tasks)
-    first = list(range(len(tasks))) if check else [i for c in chains for i in c[:2]]
-    full = dict(zip(first, verify([tasks[i] for i in first])))
+    first = [i for c in chains for i in c[:2]]
+    full = dict(zip(first, run(first)))
     readings, more = {}, []
     for members in chains:
         primary, others = members[0], members[1:]
@@ -233,12 +257,14 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None):
         best = min(members, key=lambda i: _order(full[i][0] if i in full else reads[i]))
         if best not in full:
             more.append(best)
-    full.update(zip(more, verify([tasks[i] for i in more])))
+    full.update(zip(more, run(more)))
     wrong = [i for i in readings if i in full and not _same(full[i][0], readings[i])]
-    if wrong and not check:
+    if wrong:
         chain_of = {i: members for members in chains for i in members}
         again = sorted({i for w in wrong for i in chain_of[w] if i not in full})
-        full.update(zip(again, verify([tasks[i] for i in again])))
+        full.update(zip(again, run(again)))
+    if check:
+        wrong = [i for i in readings if not _same(every[i][0], readings[i])]
     results = [full[i] if i in full else (readings[i], None) for i in range(len(tasks))]
     counts = {"verified_in_full": len(full), "read_from_a_twin": len(tasks) - len(full),
               "twin_prediction_disagreements": len(wrong)}
@@ -293,21 +319,21 @@ def map_options(accepted, primary_task, task, options_of):
 def evaluate_sharing_twins(tasks, evaluate, options_of, check: bool = False):
     """``(results, counts)``: ``(key, accepted options, evaluated)`` for every
     :class:`~gapoc.synth.search.AssemblyTask`, as ``evaluate`` (a list of tasks to their
-    results) gives it or read from the first key of the same legs (evaluated 0).
+    results) gives it or read from the first key of the same legs (evaluated 0).  With
+    ``check`` every key is assembled as well and every reading compared; the results stay
+    those of the sharing.
 
     Counts: ``assembled_in_full``, ``assemblies_read_from_a_twin``,
     ``assembly_twin_disagreements``.
     """
     tasks = list(tasks)
+    run, every = _runner(tasks, evaluate, check)
     chains = {}
     for i, task in enumerate(tasks):
         legs = normal_leg(*leg_writing(parse_key(task.key)))
         chains.setdefault((legs,) + tuple(task[1:]), []).append(i)
-    if check:
-        full = dict(zip(range(len(tasks)), evaluate(tasks)))
-    else:
-        primaries = [members[0] for members in chains.values()]
-        full = dict(zip(primaries, evaluate([tasks[i] for i in primaries])))
+    primaries = [members[0] for members in chains.values()]
+    full = dict(zip(primaries, run(primaries)))
     read, missing = {}, []
     for members in chains.values():
         primary = members[0]
@@ -315,10 +341,11 @@ def evaluate_sharing_twins(tasks, evaluate, options_of, check: bool = False):
             mapped = map_options(full[primary][1], tasks[primary], tasks[i], options_of)
             if mapped is not None:
                 read[i] = (tasks[i].key, mapped, 0)
-            elif i not in full:
+            else:
                 missing.append(i)
-    full.update(zip(missing, evaluate([tasks[i] for i in missing])))
-    wrong = [i for i in read if i in full and list(full[i][1]) != read[i][1]]
+    full.update(zip(missing, run(missing)))
+    reference = every if check else full
+    wrong = [i for i in read if i in reference and list(reference[i][1]) != read[i][1]]
     results = [full[i] if i in full else read[i] for i in range(len(tasks))]
     counts = {"assembled_in_full": len(full),
               "assemblies_read_from_a_twin": len(tasks) - len(full),

@@ -69,10 +69,12 @@ def _run(target, check=False, **options):
     options.setdefault("cache", "GAPOC_CACHE" in os.environ)
     if check:
         def every_writing(tasks, verify, check=False, store=None):
-            return twins.verify_sharing_twins(tasks, verify, check=True, store=store)
+            return twins.verify_sharing_twins(tasks, verify, store=store, share=False)
 
         def every_key(tasks, evaluate, options_of, check=False):
-            return twins.evaluate_sharing_twins(tasks, evaluate, options_of, check=True)
+            results = list(evaluate(tasks))
+            return results, {"assembled_in_full": len(tasks), "assemblies_read_from_a_twin": 0,
+                             "assembly_twin_disagreements": 0}
 
         with pytest.MonkeyPatch.context() as patch:
             patch.setattr(search, "verify_sharing_twins", every_writing)
@@ -91,10 +93,17 @@ def test_rows_read_from_a_twin_are_the_full_verification(target, joints, synth_c
     assert shared.counts["read_from_a_twin"] > 0                  # the test can fail
     assert full.counts["read_from_a_twin"] == full.counts["assemblies_read_from_a_twin"] == 0
     assert shared.counts["assemblies_read_from_a_twin"] > 0
-    assert full.counts["twin_prediction_disagreements"] == 0
-    assert full.counts["assembly_twin_disagreements"] == 0
     assert shared.counts["twin_prediction_disagreements"] == 0
     assert shared.rows == full.rows and shared.rejected == full.rejected
+
+
+def test_the_check_compares_every_reading_and_keeps_the_rows(synth_cache):
+    shared = _run("2T0R", max_joints=3)
+    checked = search.synthesize("2T0R", max_joints=3, check_rules=True)
+    assert checked.counts["read_from_a_twin"] == shared.counts["read_from_a_twin"] > 0
+    assert checked.counts["twin_prediction_disagreements"] == 0
+    assert checked.counts["assembly_twin_disagreements"] == 0
+    assert checked.rows == shared.rows
 
 
 def test_a_wrong_prediction_is_caught_and_the_chain_verified_in_full(monkeypatch):
@@ -118,5 +127,5 @@ def test_a_wrong_assembly_reading_is_listed_by_the_check(monkeypatch):
         return []
 
     monkeypatch.setattr(twins, "map_options", nothing_accepted)
-    checked = _run("3T0R", check=True, max_joints=3, cache=False)
+    checked = search.synthesize("3T0R", max_joints=3, cache=False, check_rules=True)
     assert checked.counts["assembly_twin_disagreements"] > 0
