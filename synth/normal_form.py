@@ -179,17 +179,31 @@ def orbit(word, leg, assembly=frozenset()) -> frozenset:
 
 @lru_cache(maxsize=None)
 def _orbit(word, leg, assembly):
+    return frozenset(orbit_origins(word, leg, assembly))
+
+
+@lru_cache(maxsize=None)
+def orbit_origins(word, leg, assembly) -> dict:
+    """Every writing of :func:`orbit`, each with ``origin``: the axis of the given writing
+    at each of its positions (along the swaps that first reached it).
+
+    >>> orbit_origins(("R", "P"), frozenset({("par", 0, 1)}), frozenset())[
+    ...     (("P", "R"), frozenset({("par", 0, 1)}), frozenset())]
+    (1, 0)
+    """
     start = (word, leg, assembly)
-    seen, todo = {start}, [start]
+    origins, todo = {start: tuple(range(len(word)))}, [start]
     while todo:
         writing = todo.pop()
         for i in range(len(writing[0]) - 1):
             if _commute(writing[0], writing[1], i):
                 nxt = _swap(writing, i)
-                if nxt not in seen:
-                    seen.add(nxt)
+                if nxt not in origins:
+                    moved = list(origins[writing])
+                    moved[i], moved[i + 1] = moved[i + 1], moved[i]
+                    origins[nxt] = tuple(moved)
                     todo.append(nxt)
-    return frozenset(seen)
+    return origins
 
 
 def _sortable(writing):

@@ -484,7 +484,6 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
         row["leg_classes"] = leg_classes.get(row["_key"], "")
         row.pop("_freedom")
         row.pop("_twists")
-        row.pop("_read_from", None)
         (rows if row["verified"] else rejected).append((row, mechanism))
     out_rows = []
     for index, (row, mechanism) in enumerate(rows + rejected, start=1):

@@ -58,10 +58,9 @@ from gapoc.rules.actuation import choose_actuation
 from gapoc.structure import joint_name
 
 from .assembly import assembly_text, assembly_words, structure_notation, structure_value
-from .normal_form import (_commute, _order, _swap, leg_writing, mechanism_key, mechanism_legs,
-                          normal_leg)
+from .normal_form import (_order, leg_writing, mechanism_key, mechanism_legs, normal_leg,
+                          orbit_origins)
 from .patterns import parse_key, structure_text
-from .ranking import joints_per_leg, parallelograms
 
 __all__ = ["axis_permutation", "pair_labels", "predicted_row", "verify_sharing_twins",
            "map_options", "evaluate_sharing_twins"]
@@ -78,20 +77,7 @@ def axis_permutation(source, target):
     """
     start = (tuple(source[0]), frozenset(source[1]), frozenset(source[2]))
     goal = (tuple(target[0]), frozenset(target[1]), frozenset(target[2]))
-    seen, todo = {start}, [(start, tuple(range(len(start[0]))))]
-    while todo:
-        writing, origin = todo.pop()
-        if writing == goal:
-            return origin
-        for i in range(len(writing[0]) - 1):
-            if _commute(writing[0], writing[1], i):
-                swapped = _swap(writing, i)
-                if swapped not in seen:
-                    seen.add(swapped)
-                    moved = list(origin)
-                    moved[i], moved[i + 1] = moved[i + 1], moved[i]
-                    todo.append((swapped, tuple(moved)))
-    return None
+    return orbit_origins(*start).get(goal)
 
 
 def pair_labels(pattern, n: int, option) -> list:
@@ -139,7 +125,7 @@ def predicted_row(primary_row, primary_task, task, own=None):
                 "assembly": assembly_words(pattern, task.assembly),
                 "assembly_symbols": assembly_text(pattern, task.assembly),
                 "_key": task.key, "_patterns": [pattern] * n, "_assembly": task.assembly,
-                "_twists": None, "_read_from": primary_row["structure"]})
+                "_twists": None})
     if twists is None:                       # rigid or constraint singular: no actuation
         return row if primary_row["actuation"] == "" else None
     own_text, own_counts = own if own is not None else _own_choice(primary_row, primary_task)
@@ -177,10 +163,9 @@ def _read_twins(primary_row, primary_task, tasks, store):
 
 
 def _static_order(task):
-    """The primary of a chain: the writing the score is likely to pick."""
-    row = {"branch_structures": structure_text(parse_key(task.key))}
-    return (3 * joints_per_leg(row) + 2 * parallelograms(row),
-            structure_notation(parse_key(task.key), task.n, task.assembly))
+    """The order of a chain's writings before any is verified: by structure text (the
+    score's joints and parallelograms are the same for every writing of a chain)."""
+    return structure_notation(parse_key(task.key), task.n, task.assembly)
 
 
 def _same(full_row, predicted) -> bool:
