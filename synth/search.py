@@ -159,11 +159,8 @@ def _accepts_mechanism(mechanism, a, b, allow_idle):
     The split into rotations and translations is left to the exact path: a
     rotation rank read in floats can be wrong when lengths differ widely.
     """
-    screen = float_screen_numbers(mechanism)
-    if screen["dim"] != a + b or not (screen["dof"] == a + b or
-                                      (allow_idle and screen["dof"] > a + b)):
-        return False
-    return _accepts(mechanism_numbers(mechanism), a, b, allow_idle)
+    return _screen_accepts(mechanism, a, b, allow_idle) and \
+        _accepts(mechanism_numbers(mechanism), a, b, allow_idle)
 
 
 def _seed(key, assembly, salt=0):
@@ -298,21 +295,57 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
     return sorted((o for o, _ in accepted), key=order.get), evaluated
 
 
-def _build_candidate(key, assembly, n, expected):
+def _build_candidate(key, assembly, n, expected, salt=0):
     """The mechanism and structure text of a symmetric (key) or mixed (tuple of keys) row."""
     if isinstance(key, tuple):
         from .mixed_search import _mixed_seed
 
         patterns = [parse_key(k) for k in key]
         structure = mixed_structure(patterns, assembly)
-        mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly), expected,
+        mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly, salt), expected,
                                           name=structure, assembly=assembly)
         return mechanism, structure, patterns
     pattern = parse_key(key)
     structure = structure_notation(pattern, n, assembly)
-    mechanism = build_parallel_mechanism(pattern, n, assembly, _seed(key, assembly),
+    mechanism = build_parallel_mechanism(pattern, n, assembly, _seed(key, assembly, salt),
                                          name=structure, expected=expected)
     return mechanism, structure, [pattern] * n
+
+
+#: instance draws tried for a row when the first one is special (the assembly stage's draws)
+_ROW_DRAWS = 7
+
+
+def generic_candidate(key, assembly, a, b, n, allow_idle, expected):
+    """The instance a row is built from: the first draw that gives the target.
+
+    The assembly stage accepts an option when independent instances agree,
+    and a first instance that fails there is outvoted by the next ones
+    (:func:`_accepted_generically`, :func:`_second_opinion`).  Such a first
+    instance carries a relation no one stated, which the vocabulary's
+    genericity check cannot name (the constraint couples of three legs in one
+    plane: a determinant of six directions), so the row is built from the
+    first draw whose numbers are the target's: screened in floats, confirmed
+    exactly before another draw is taken.  When no draw gives them the first
+    one is kept, and the full cycle rejects it.  Returns ``(mechanism,
+    structure, patterns, salt)``.
+    """
+    first = _build_candidate(key, assembly, n, expected)
+    if first[0] is None or _screen_accepts(first[0], a, b, allow_idle) or \
+            _accepts(mechanism_numbers(first[0]), a, b, allow_idle):
+        return first + (0,)
+    for salt in range(1, _ROW_DRAWS):
+        built = _build_candidate(key, assembly, n, expected, salt)
+        if built[0] is not None and _accepts_mechanism(built[0], a, b, allow_idle):
+            return built + (salt,)
+    return first + (0,)
+
+
+def _screen_accepts(mechanism, a, b, allow_idle):
+    """The float screen of :func:`_accepts_mechanism` alone (dimension and DOF)."""
+    screen = float_screen_numbers(mechanism)
+    return screen["dim"] == a + b and (screen["dof"] == a + b or
+                                       (allow_idle and screen["dof"] > a + b))
 
 
 def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
@@ -323,7 +356,7 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     :class:`~gapoc.synth.mixed.MixedAssembly`).
     """
     key, assembly, a, b, n, allow_idle, expected = task
-    mechanism, structure, patterns = _build_candidate(key, assembly, n, expected)
+    mechanism, structure, patterns, salt = generic_candidate(*task)
     pattern = patterns[0]
     mechanism = mechanism.with_reference_point(choose_reference_point(mechanism))
     report = analyze(mechanism, at_configuration=False, keep_twists=True)

@@ -227,3 +227,49 @@ def test_a_special_instance_is_outvoted():
         lambda salt: build_parallel_mechanism(pattern, 2, option, search._seed(key, option, salt)),
         2, 0, False)
     assert not ok
+
+def test_a_row_is_built_from_a_draw_that_gives_the_target():
+    """3-{-R∥R-P-P-R-; 4∥1, 5∥3}: the first draw of its general assembly puts the three
+    legs' constraint couples in one plane (a determinant of six directions, no relation of
+    the vocabulary), so it reads 3T1R with ξ = (6, 5); the assembly stage outvotes it,
+    and the row is built from the next draw, which gives 3T0R."""
+    from gapoc.genericity import unstated_relations
+    from gapoc.structure import plan_structure
+    from gapoc.synth import search
+
+    key = "R.R.P.P.R|0.0.1.0.1|||"
+    pattern = parse_key(key)
+    option = search.ordered_options(pattern, 3)[0]
+    assert option.is_general
+    first = build_parallel_mechanism(pattern, 3, option, search._seed(key, option))
+    assert unstated_relations(plan_structure(structure_value(pattern, 3, option)), first) == {}
+    numbers = search.mechanism_numbers(first)
+    assert (numbers["dim"], numbers["xi"]) == (4, [6, 5])
+    task = search.VerifyTask(key, option, 3, 0, 3, False, None)
+    assert search.generic_candidate(*task)[3] == 1
+    row, mechanism = search.verify_candidate(task)
+    assert (row["status"], row["type"], row["xi"], row["dof"]) == ("accepted", "3T0R", "6 6", 3)
+    second = build_parallel_mechanism(pattern, 3, option, search._seed(key, option, 1))
+    assert [b.joints for b in mechanism.branches] == [b.joints for b in second.branches]
+
+
+def test_a_row_keeps_its_first_draw_when_no_draw_gives_the_target(monkeypatch):
+    from gapoc.synth import search
+
+    built = []
+
+    def build(key, assembly, n, expected, salt=0):
+        built.append(salt)
+        return (f"draw {salt}", "structure", [])
+
+    monkeypatch.setattr(search, "_build_candidate", build)
+    monkeypatch.setattr(search, "_screen_accepts", lambda m, a, b, idle: m == "draw 3")
+    monkeypatch.setattr(search, "mechanism_numbers", lambda m: {"translations": 0,
+                                                                 "rotations": 0, "dof": 0})
+    assert search.generic_candidate("k", None, 3, 0, 3, False, None)[::3] == ("draw 0", 0)
+    monkeypatch.setattr(search, "mechanism_numbers", lambda m: {"translations": 3,
+                                                                 "rotations": 0, "dof": 3}
+                        if m == "draw 3" else {"translations": 0, "rotations": 0, "dof": 0})
+    built.clear()
+    assert search.generic_candidate("k", None, 3, 0, 3, False, None)[::3] == ("draw 3", 3)
+    assert built == [0, 1, 2, 3]
