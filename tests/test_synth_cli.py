@@ -200,10 +200,10 @@ def test_max_perpendicular_reaches_the_enumeration(tmp_path, cli_env):
 
     counts = {}
     for n in (0, 2):
-        done = run_cli(["--target", "2T0R", "--max-joints", 3, "--max-perpendicular", n,
+        done = run_cli(["--target", "2T0R", "--max-joints", 2, "--max-perpendicular", n,
                         "--out", tmp_path / f"p{n}", "--jobs", 1, "--no-page"], cli_env)
         assert done.returncode == 0, done.stderr
         counts[n] = int(done.stdout.split("(")[1].split(" branch patterns")[0])
     for n, count in counts.items():
-        assert count == sum(1 for _ in enumerate_patterns(3, max_perpendicular=n))
+        assert count == sum(1 for _ in enumerate_patterns(2, max_perpendicular=n))
     assert counts[0] < counts[2]

@@ -283,7 +283,18 @@ def test_counts_add_up(library4):
         assert same == (key not in kept), key
 
 
-def test_cached_and_uncached_libraries_agree(library4, synth_cache):
+def test_cached_and_uncached_libraries_agree(synth_cache):
+    first = build_library(3, jobs=1)                     # computed or read from the session cache
+    again = build_library(3, jobs=1)                     # read from the cache
+    fresh = build_library(3, jobs=2, cache=False)
+    assert again.records == first.records == fresh.records
+    assert again.kept == first.kept == fresh.kept
+    assert again.counts == fresh.counts
+    assert any(synth_cache.glob("branches-v*-j3-*.json"))
+
+
+@pytest.mark.slow
+def test_cached_and_uncached_libraries_agree_at_four_joints(library4, synth_cache):
     again = build_library(4, jobs=1)                     # read from the session cache
     fresh = build_library(4, jobs=2, cache=False)
     assert again.records == library4.records == fresh.records
