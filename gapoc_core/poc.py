@@ -164,14 +164,13 @@ def _normal_qualifier(space, names):
 
 def _pair_qualifier(space, names, relation):
     """``∥◇(X,Y)`` (two directions spanning the plane ``space``) or ``⊥◇(X,Y)``."""
+    # each direction is tested against the space once, not once per pair
+    test = space.contains if relation == "∥" else space.orthogonal_to
+    fits = [_nonzero(d) and test(d) for _, _, d in names]
     span = type(space).span
-    for (la, _, a), (lb, _, b) in combinations(names, 2):
-        if not (_nonzero(a) and _nonzero(b)) or span([a, b], 3).dim != 2:
-            continue
-        if relation == "∥" and space.contains(a) and space.contains(b):
-            return f"∥◇({la},{lb})"
-        if relation == "⊥" and space.orthogonal_to(a) and space.orthogonal_to(b):
-            return f"⊥◇({la},{lb})"
+    for (i, (la, _, a)), (j, (lb, _, b)) in combinations(enumerate(names), 2):
+        if fits[i] and fits[j] and span([a, b], 3).dim == 2:
+            return f"{relation}◇({la},{lb})"
     return None
 
 
