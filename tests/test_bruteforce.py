@@ -29,6 +29,7 @@ import enumeration  # noqa: E402
 import families  # noqa: E402
 import gapoc_rows  # noqa: E402
 import geometry  # noqa: E402
+import local_motion  # noqa: E402
 import motion  # noqa: E402
 
 from gapoc import Branch, Joint, Mechanism, analyze  # noqa: E402
@@ -210,6 +211,23 @@ def test_the_independent_check_agrees_with_the_engine(case):
     mine = motion.finite_motion(drawn, seed=0, atoms=wanted)
     report = analyze(_as_gapoc(drawn))
     assert (mine.type, mine.dof) == (report.platform.type, report.dof)
+
+
+def test_a_family_mobile_to_first_order_only_is_found_shaky():
+    """P-P-R-R; 2⊥3, 2⊥4, meet(3,4) with both P's ⊥ one d (three legs): a valid 2T1R
+    family of the enumeration (first order, DOF 3), which gapoc has no row for.  The
+    platform would turn about d, in the plane of each leg's U; a U turns finitely only
+    about its own axes, so the real motion has DOF 2, which the engine's full cycle
+    says too; planar legs stay smooth."""
+    leg = geometry.LegType(("P", "P", "R", "R"), (0, 1, 2, 3),
+                           frozenset({(1, 2), (1, 3)}), ((2, 3),))
+    drawn, wanted = _instance(leg, geometry.Assembly(None, frozenset({0, 1}), frozenset()))
+    first = motion.finite_motion(drawn, seed=0, atoms=wanted)
+    assert (first.type, first.dof, first.agreed) == ("2T1R", 3, True)
+    assert local_motion.local_dof(drawn, seed=0) == (2, 3)
+    assert analyze(_as_gapoc(drawn)).dof == 2
+    planar, assembly = _planar("RRP")
+    assert local_motion.local_dof(_instance(planar, assembly)[0], seed=0) == (3, 3)
 
 
 @pytest.fixture(scope="module")

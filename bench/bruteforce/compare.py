@@ -11,7 +11,9 @@ a separate process) into the cache folder.  It prints:
 * gapoc: accepted rows, rows inside the vocabulary, rows the independent finite-motion
   check confirms (on gapoc's own instance);
 * families without a gapoc row (a family: a minimal valid row, up to the order of
-  commuting joints); the ones where gapoc has only stronger rows are marked;
+  commuting joints); the ones where gapoc has only stronger rows are marked;;
+  each is read again by ``local_motion`` (the dimension of its real motion near the
+  walk's pose): one mobile to first order only is marked, it is not a family;
 * twins: gapoc rows that are one kinematic chain (the same normal form of the geometry
   that holds over the motion);
 * non-minimal gapoc rows: a valid brute-force row of the same chain holds fewer relations;
@@ -39,6 +41,7 @@ import enumeration  # noqa: E402
 import families  # noqa: E402
 import gapoc_rows  # noqa: E402
 import geometry  # noqa: E402
+import local_motion  # noqa: E402
 import motion  # noqa: E402
 
 __all__ = ["brute_force", "judge_gapoc_rows", "compare", "run_synthesiser", "main"]
@@ -84,8 +87,10 @@ def judge_gapoc_rows(rows, target):
     return rows
 
 
-def compare(brute, gapoc):
-    """The comparison as plain lists (see the module's docstring)."""
+def compare(brute, gapoc, n_legs=None):
+    """The comparison as plain lists (see the module's docstring).  With ``n_legs``,
+    every family without a gapoc row is also read by :mod:`local_motion` (``real_motion``:
+    ``smooth``, or mobile to first order only)."""
     inside = [r for r in gapoc if r["key"] is not None]
     gapoc_keys = {}
     for r in inside:
@@ -98,7 +103,9 @@ def compare(brute, gapoc):
             continue
         stronger = [g["id"] for g in inside if families.weaker_exists(
             g["word"], g["atoms"], [(row["word"], row["atoms"])])]
-        missing.append({"family": row["text"], "gapoc_stronger_rows": stronger})
+        missing.append({"family": row["text"], "gapoc_stronger_rows": stronger,
+                        "real_motion": local_motion.real_verdict(row, n_legs) if n_legs
+                        else ""})
     twins = [[(r["id"], r["structure"]) for r in group]
              for key, group in sorted(gapoc_keys.items()) if len(group) > 1]
     non_minimal = []
@@ -122,7 +129,10 @@ def compare(brute, gapoc):
             "families": len(brute["families"]), "gapoc_rows": len(gapoc),
             "gapoc_inside_vocabulary": len(inside),
             "gapoc_confirmed": sum(r["check"] == "confirmed" for r in inside),
-            "families_missing": len(missing), "twin_groups": len(twins),
+            "families_missing": len(missing),
+            "families_missing_first_order_only": sum(
+                m["real_motion"].startswith("first order only") for m in missing),
+            "twin_groups": len(twins),
             "twin_rows": sum(len(t) - 1 for t in twins), "gapoc_non_minimal": len(non_minimal),
             "gapoc_not_brute_valid": len(unmatched),
             "gapoc_not_brute_valid_one_direction": sum(r["directions"] <= 1 for r in unmatched)},
@@ -151,11 +161,14 @@ def _print(result, target, seconds):
           f"{c['brute_valid']} valid rows, {c['families']} minimal families")
     print(f"gapoc: {c['gapoc_rows']} rows, {c['gapoc_inside_vocabulary']} inside the "
           f"vocabulary, {c['gapoc_confirmed']} confirmed by the independent check")
-    print(f"families without a gapoc row: {c['families_missing']}")
+    print(f"families without a gapoc row: {c['families_missing']}, "
+          f"{c['families_missing_first_order_only']} of them mobile to first order only "
+          "(their real motion has fewer freedoms: not families)")
     for m in result["missing"]:
         extra = f"   (gapoc has only stronger rows: {', '.join(m['gapoc_stronger_rows'][:4])})" \
             if m["gapoc_stronger_rows"] else ""
-        print(f"  {m['family']}{extra}")
+        real = f"   [{m['real_motion']}]" if m["real_motion"] else ""
+        print(f"  {m['family']}{extra}{real}")
     print(f"twins: {c['twin_groups']} groups, {c['twin_rows']} rows more than one per chain")
     for group in result["twins"]:
         print("  " + "  =  ".join(f"{i} {s}" for i, s in group))
@@ -190,7 +203,7 @@ def main(argv=None):
         args.target, args.max_joints, n_legs,
         os.environ.get("BRUTEFORCE_CACHE", "/tmp/gapoc-bruteforce"))
     gapoc = judge_gapoc_rows(gapoc_rows.read_catalogue(folder), args.target)
-    result = compare(brute, gapoc)
+    result = compare(brute, gapoc, n_legs)
     seconds = time.time() - start
     result["seconds"] = seconds
     _print(result, args.target, seconds)
