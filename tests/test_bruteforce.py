@@ -230,6 +230,12 @@ def test_a_family_mobile_to_first_order_only_is_found_shaky():
     assert local_motion.local_dof(_instance(planar, assembly)[0], seed=0) == (3, 3)
 
 
+def test_the_local_motion_examples_run():
+    import doctest
+
+    assert doctest.testmod(local_motion).failed == 0
+
+
 @pytest.fixture(scope="module")
 def brute_2T1R_3():
     return compare.brute_force("2T1R", 3, cache=False)

@@ -20,20 +20,19 @@ no row for; the enumeration itself (and its cache) is unchanged.
 
 Examples
 --------
-Two planar 3-R legs (a 4-bar plus a leg): smooth, the real DOF is the first-order one.
+Two planar 3-R legs (axes ∥ z): a smooth pose, the real DOF is the first-order one.
 
 >>> rrr = (("R", (0, 0, 1), (0, 0, 0)), ("R", (0, 0, 1), (3, 1, 0)), ("R", (0, 0, 1), (1, 4, 0)))
 >>> local_dof((rrr, (("R", (0, 0, 1), (9, 0, 0)),) + rrr[1:]), seed=0)
 (3, 3)
 
-An R-R leg whose two axes are parallel and a P-P leg in the plane normal to them,
-joined to one platform: to first order the platform may also turn about the R's in
-the P leg (none), so the second leg locks rotation; both readings agree, DOF 2.
+A planar 3-R leg and a P-P leg in its plane: the P-P leg locks the rotation, DOF 2.
 
->>> rr = (("R", (0, 0, 1), (0, 0, 0)), ("R", (0, 0, 1), (2, 0, 0)), ("R", (0, 0, 1), (2, 3, 0)))
 >>> pp = (("P", (1, 0, 0), None), ("P", (0, 1, 0), None))
->>> local_dof((rr, pp), seed=0)
+>>> local_dof((rrr, pp), seed=0)
 (2, 2)
+
+``tests/test_bruteforce.py`` has a mechanism that is mobile to first order only.
 """
 
 from __future__ import annotations
