@@ -9,9 +9,10 @@ a separate process) into the cache folder.  It prints:
 * brute force: rows screened out (first-order mobility too low at home), closed
   candidates judged by finite motion, valid rows, minimal families;
 * gapoc: accepted rows, rows inside the vocabulary, rows the independent finite-motion
-  check confirms (on gapoc's own instance);
+  check confirms (on gapoc's own instance); a confirmed row is read
+  by ``local_motion`` too, and one mobile to first order only is listed;
 * families without a gapoc row (a family: a minimal valid row, up to the order of
-  commuting joints); the ones where gapoc has only stronger rows are marked;;
+  commuting joints); the ones where gapoc has only stronger rows are marked;
   each is read again by ``local_motion`` (the dimension of its real motion near the
   walk's pose): one mobile to first order only is marked, it is not a family;
 * twins: gapoc rows that are one kinematic chain (the same normal form of the geometry
@@ -52,14 +53,22 @@ def _key(word, atoms):
 
 
 def brute_force(target, max_joints=4, n_legs=None, jobs=1, cache=True):
-    """The brute force's rows, its valid rows and its families (one minimal row each)."""
+    """The brute force's rows, its valid rows and its families (one minimal row each).
+
+    A row the enumeration judged valid at first order is valid only when its real
+    motion has the same DOF (:func:`local_motion.real_verdict`); the others are listed
+    under ``first_order_only`` and take no part in the families.
+    """
+    n_legs = n_legs or enumeration.default_legs(target)
     rows = enumeration.enumerate_rows(target, max_joints, n_legs, jobs=jobs, cache=cache)
-    valid = [r for r in rows if r["valid"]]
+    judged = [(r, local_motion.real_verdict(r, n_legs)) for r in rows if r["valid"]]
+    valid = [r for r, verdict in judged if verdict == "smooth"]
+    shaky = [dict(r, real_motion=verdict) for r, verdict in judged if verdict != "smooth"]
     keep = families.minimal([(r["word"], r["atoms"]) for r in valid])
     fams = {}
     for i in keep:
         fams.setdefault(_key(valid[i]["word"], valid[i]["atoms"]), valid[i])
-    return {"rows": rows, "valid": valid, "families": fams}
+    return {"rows": rows, "valid": valid, "families": fams, "first_order_only": shaky}
 
 
 def judge_gapoc_rows(rows, target):
@@ -84,6 +93,10 @@ def judge_gapoc_rows(rows, target):
         ok = v.agreed and v.dof == a + b and v.type == target
         row["check"] = "confirmed" if ok else (
             "walks disagree" if not v.agreed else f"{v.type}, DOF {v.dof}")
+        if ok:
+            real, first = local_motion.local_dof(row["legs"], seed=1)
+            if real != first:
+                row["check"] = f"first order only: real DOF {real} of {first}"
     return rows
 
 
@@ -126,9 +139,12 @@ def compare(brute, gapoc, n_legs=None):
             "brute_screened": sum(r["screened"] for r in brute["rows"]),
             "brute_candidates": sum(not r["screened"] for r in brute["rows"]),
             "brute_valid": len(brute["valid"]),
+            "brute_first_order_only": len(brute.get("first_order_only", ())),
             "families": len(brute["families"]), "gapoc_rows": len(gapoc),
             "gapoc_inside_vocabulary": len(inside),
             "gapoc_confirmed": sum(r["check"] == "confirmed" for r in inside),
+            "gapoc_first_order_only": [(r["id"], r["structure"], r["check"]) for r in inside
+                                       if r["check"].startswith("first order only")],
             "families_missing": len(missing),
             "families_missing_first_order_only": sum(
                 m["real_motion"].startswith("first order only") for m in missing),
@@ -158,9 +174,13 @@ def _print(result, target, seconds):
     c = result["counts"]
     print(f"{target}: brute force {c['brute_screened']} screened out, "
           f"{c['brute_candidates']} closed candidates judged by finite motion, "
-          f"{c['brute_valid']} valid rows, {c['families']} minimal families")
+          f"{c['brute_valid']} valid rows ({c['brute_first_order_only']} more valid at first "
+          f"order only: their real motion has fewer freedoms), {c['families']} minimal families")
     print(f"gapoc: {c['gapoc_rows']} rows, {c['gapoc_inside_vocabulary']} inside the "
-          f"vocabulary, {c['gapoc_confirmed']} confirmed by the independent check")
+          f"vocabulary, {c['gapoc_confirmed']} confirmed by the independent check, "
+          f"{len(c['gapoc_first_order_only'])} mobile to first order only")
+    for i, structure, check in c["gapoc_first_order_only"]:
+        print(f"  {i} {structure}   [{check}]")
     print(f"families without a gapoc row: {c['families_missing']}, "
           f"{c['families_missing_first_order_only']} of them mobile to first order only "
           "(their real motion has fewer freedoms: not families)")
