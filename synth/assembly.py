@@ -7,7 +7,10 @@ the branches, from weak to strong: ``general`` (independent directions),
 ``normal`` (every branch's axis perpendicular to one common direction d) and
 ``parallel`` (every branch's axis parallel to one common direction d).  For every
 concurrent group: ``general`` or ``common`` (one common point o for all
-branches).  An assembly is weaker than another when each of its conditions
+branches); for targets with fewer than three translations also one R axis
+outside the groups through a common point (:func:`centre_groups`: the R
+axes of every branch through one point, or on one line when that class is
+also ∥ d).  An assembly is weaker than another when each of its conditions
 is weaker or equal.
 
 An :class:`AssemblyChoice` is one choice per class and group; the
@@ -20,7 +23,11 @@ Examples
 >>> from gapoc.synth.patterns import parse_key
 >>> rps = parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|")
 >>> len(assembly_options(rps, prismatic=False)), len(assembly_options(rps))   # the P too
-(6, 18)
+(12, 40)
+>>> len(assembly_options(rps, prismatic=False, lines=False))  # R1 never through a point
+6
+>>> len([o for o in assembly_options(rps) if o.shared])      # R1 and P2 ⊥ one d
+4
 >>> a = AssemblyChoice(((0, "normal"),), ((0, "general"),))
 >>> assembly_text(rps, a), assembly_words(rps, a)
 ('[1⊥d]', 'axis 1 (R) of every branch ⊥ one common direction d')
@@ -30,7 +37,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from itertools import product
+from itertools import combinations, product
 
 from gapoc.axis_pattern import AxisPattern
 from gapoc.mechanism import Mechanism
@@ -44,7 +51,7 @@ from .patterns import axis_numbers
 __all__ = ["AssemblyChoice", "assembly_options", "is_weaker", "stated_conditions",
            "condition_text", "assembly_text", "assembly_words", "build_parallel_mechanism",
            "build_mixed_mechanism", "structure_notation", "structure_value",
-           "DIRECTION_CONDITIONS", "CONDITION_RANK", "rotation_classes"]
+           "DIRECTION_CONDITIONS", "CONDITION_RANK", "rotation_classes", "centre_groups"]
 
 DIRECTION_CONDITIONS = ("general", "normal", "parallel")
 _CENTRE_CONDITIONS = ("general", "common")
@@ -57,12 +64,15 @@ _LEG_ATTEMPTS = 20
 class AssemblyChoice:
     """One choice of the vocabulary for each class and concurrent group of a pattern.
 
-    ``directions``: ((class, condition), ...); ``centres``: ((group, condition), ...).
+    ``directions``: ((class, condition), ...); ``centres``: ((centre, condition), ...),
+    by the index of :func:`centre_groups`; ``shared``: the ``normal`` classes are ⊥
+    one and the same direction d (else each class has a direction of its own).
     :func:`stated_conditions` gives the assembly conditions it states.
     """
 
     directions: tuple
     centres: tuple
+    shared: bool = False
 
     @property
     def is_general(self) -> bool:
@@ -86,30 +96,74 @@ def direction_classes(pattern: AxisPattern) -> list[int]:
     return sorted({c for i, c in enumerate(pattern.classes) if i not in s_axes})
 
 
-def assembly_options(pattern: AxisPattern, prismatic: bool = True) -> list[AssemblyChoice]:
+def centre_groups(pattern: AxisPattern) -> list[tuple]:
+    """The axes a common-point condition can address, by centre index: the concurrent
+    groups (``pattern.concurrent``), then every R axis outside them, alone.
+
+    >>> from gapoc.synth.patterns import parse_key
+    >>> centre_groups(parse_key("R.P.R.R.R|0.1.2.3.4||2-3-4|"))
+    [(2, 3, 4), (0,)]
+    """
+    grouped = {i for g in pattern.concurrent for i in g}
+    return list(pattern.concurrent) + [(i,) for i, k in enumerate(pattern.kinds)
+                                       if k == "R" and i not in grouped]
+
+
+def assembly_options(pattern: AxisPattern, prismatic: bool = True,
+                     lines: bool = True, shared: bool = True) -> list[AssemblyChoice]:
     """Every assembly of the vocabulary for a symmetric mechanism of ``pattern``.
 
     ``prismatic=False`` leaves classes of prismatic directions (P, Pa pivots
-    with no R or H) general: when every branch already has all three
-    translations (a target with 3T), aligning them changes nothing.
+    with no R or H) general, and ``lines=False`` every R axis outside the
+    concurrent groups free of a common point: when every branch already has
+    all three translations (a target with 3T), aligning translations
+    changes nothing, and neither does where an axis lies (the branch's twist
+    space holds every translation, so the moments of its axes add nothing).
+    With ``lines``, at most one R axis outside the groups goes through a
+    common point (one line through a point; several would each need a point
+    of their own).  With ``shared``, also every set of two or more classes ⊥
+    one and the same direction d, the other classes general (``3-{-R-P⊥R⊥P-}``
+    is 1T2R with ``[1⊥d, 3⊥d, 1@o]``, 1T0R with ``[1⊥d, 3⊥d2, 1@o]``); a class
+    ∥ d already puts the classes ⊥ it ⊥ d.
     """
     classes = direction_classes(pattern) if prismatic else rotation_classes(pattern)
     groups = range(len(pattern.concurrent))
-    options = []
-    for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes)):
-        for cents in product(_CENTRE_CONDITIONS, repeat=len(groups)):
-            options.append(AssemblyChoice(tuple(zip(classes, dirs)), tuple(zip(groups, cents))))
-    return options
+    singles = range(len(pattern.concurrent), len(centre_groups(pattern))) if lines else ()
+    centre_choices = []
+    for cents in product(_CENTRE_CONDITIONS, repeat=len(groups)):
+        for chosen in (None,) + tuple(singles):
+            single = tuple((g, "common" if g == chosen else "general") for g in singles)
+            centre_choices.append(tuple(zip(groups, cents)) + single)
+    direction_choices = [(tuple(zip(classes, dirs)), False)
+                         for dirs in product(DIRECTION_CONDITIONS, repeat=len(classes))]
+    if shared:
+        for size in range(2, len(classes) + 1):
+            for normal in combinations(classes, size):
+                direction_choices.append((tuple((c, "normal" if c in normal else "general")
+                                                for c in classes), True))
+    return [AssemblyChoice(dirs, cents, one) for dirs, one in direction_choices
+            for cents in centre_choices]
 
 
 def is_weaker(a: AssemblyChoice, b: AssemblyChoice) -> bool:
-    """Whether ``a`` asks strictly less than ``b`` (same pattern)."""
+    """Whether ``a`` asks strictly less than ``b`` (same pattern).
+
+    A shared direction asks more than one direction per class: ``a`` shared is weaker
+    only than ``b`` shared (a class ∥ d in ``b`` would need the others ⊥ it).
+
+    >>> one = AssemblyChoice(((0, "normal"), (1, "normal")), ())
+    >>> both = AssemblyChoice(((0, "normal"), (1, "normal")), (), shared=True)
+    >>> is_weaker(one, both), is_weaker(both, one)
+    (True, False)
+    """
+    if a.shared and not b.shared:
+        return False
     pairs = list(zip(a.directions, b.directions)) + list(zip(a.centres, b.centres))
     ranks = [(CONDITION_RANK[x[1]], CONDITION_RANK[y[1]]) for x, y in pairs]
     weaker_or_equal = all(
         x[1] == y[1] or x[1] == "general" or (x[1] == "normal" and y[1] == "parallel")
         for x, y in pairs)
-    return weaker_or_equal and any(p != q for p, q in ranks)
+    return weaker_or_equal and (any(p != q for p, q in ranks) or b.shared > a.shared)
 
 
 def stated_conditions(pattern: AxisPattern, assembly: AssemblyChoice) -> list[Condition]:
@@ -130,12 +184,13 @@ Assembly(kind='through', target='o', axes=(3, 4, 5), every=False, branches=())]
     directions = [(c, cond) for c, cond in assembly.directions if cond != "general"]
     for count, (c, condition) in enumerate(directions, start=1):
         out.append(Condition("parallel" if condition == "parallel" else "perpendicular",
-                             "d" if count == 1 else f"d{count}",
+                             "d" if count == 1 or assembly.shared else f"d{count}",
                              (numbers[pattern.classes.index(c)],)))
     points = [g for g, cond in assembly.centres if cond == "common"]
+    groups = centre_groups(pattern)
     for count, g in enumerate(points, start=1):
         out.append(Condition("through", "o" if count == 1 else f"o{count}",
-                             tuple(numbers[a] for a in pattern.concurrent[g])))
+                             tuple(numbers[a] for a in groups[g])))
     return out
 
 
@@ -159,7 +214,9 @@ def assembly_words(pattern: AxisPattern, assembly: AssemblyChoice) -> str:
     parts = []
     for condition in stated_conditions(pattern, assembly):
         axes, name = condition.axes, condition.target
-        if condition.kind == "through":
+        if condition.kind == "through" and len(axes) == 1:
+            parts.append(f"axis {axes[0]} (R) of every branch through one common point {name}")
+        elif condition.kind == "through":
             parts.append(f"axes {','.join(map(str, axes))} of every branch through one common "
                          f"point {name}")
         else:

@@ -29,6 +29,7 @@ from gapoc.axis_pattern import elements
 from gapoc.exact import cross, dot, is_zero, sub
 from gapoc.mechanism import branch_pairs
 
+from .assembly import centre_groups
 from .instances import relations_hold
 
 __all__ = ["known_name", "is_instance_of"]
@@ -67,15 +68,50 @@ def _assembly_holds(pattern, assembly, mechanism) -> bool:
                            if not is_zero(cross(directions[0], d))), None)
             if normal is not None and any(dot(normal, d) != 0 for d in directions):
                 return False
+    if assembly.shared:               # the normal classes ⊥ one and the same direction
+        normal = [legs[pattern.classes.index(c)].direction for legs in pairs
+                  for c, condition in assembly.directions if condition == "normal"]
+        if _rank(normal) > 2:
+            return False
+    groups = centre_groups(pattern)
     for g, condition in assembly.centres:
         if condition != "common":
             continue
-        group = pattern.concurrent[g]
+        group = groups[g]
+        if len(group) == 1:           # one R axis of every leg through one point
+            lines = [(legs[group[0]].direction, legs[group[0]].point) for legs in pairs]
+            if not _through_one_point(lines):
+                return False
+            continue
         centres = {_centre([(legs[i].direction, legs[i].point) for i in group[:2]])
                    for legs in pairs}
         if len(centres) != 1 or None in centres:
             return False
     return True
+
+
+def _rank(vectors) -> int:
+    nonzero = [v for v in vectors if not is_zero(v)]
+    if not nonzero:
+        return 0
+    first = nonzero[0]
+    crossing = next((cross(first, v) for v in nonzero if not is_zero(cross(first, v))), None)
+    if crossing is None:
+        return 1
+    return 2 if all(dot(crossing, v) == 0 for v in nonzero) else 3
+
+
+def _through_one_point(lines) -> bool:
+    """Whether located lines (direction, point) all pass through one point (all on one
+    line counts: any of its points)."""
+    s1, p1 = lines[0]
+    crossing = next((line for line in lines[1:] if not is_zero(cross(s1, line[0]))), None)
+    if crossing is None:                  # all parallel: one point only if all coaxial
+        return all(is_zero(cross(sub(p, p1), s1)) for _, p in lines)
+    if dot(sub(crossing[1], p1), cross(s1, crossing[0])) != 0:
+        return False
+    centre = _centre([lines[0], crossing])
+    return all(is_zero(cross(sub(centre, p), s)) for s, p in lines)
 
 
 def is_instance_of(patterns, assembly, mechanism) -> bool:

@@ -76,7 +76,7 @@ from networkx.algorithms.isomorphism import (categorical_multiedge_match,
 
 from gapoc.axis_pattern import PRISMATIC
 
-from .assembly import AssemblyChoice, rotation_classes
+from .assembly import AssemblyChoice, centre_groups, rotation_classes
 from .naming import known_name
 from .ranking import joints_per_leg, score
 
@@ -100,7 +100,8 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
     """One leg as ``(word, leg atoms, assembly atoms)`` (see the module docstring).
 
     ``directions`` maps a class to ``"normal"``/``"parallel"``/``"general"``,
-    ``centres`` a concurrent-group index to ``"common"``/``"general"``;
+    ``centres`` a centre index (:func:`~gapoc.synth.assembly.centre_groups`: a
+    concurrent group or one R axis) to ``"common"``/``"general"``;
     ``shared``: the conditioned classes share one common direction.  The
     coaxial mark of a C is dropped: an R and a P parallel to it are a C.
 
@@ -118,8 +119,9 @@ def leg_writing(pattern, directions=None, centres=None, shared=False):
             leg.add(("par", i, j))
         elif tuple(sorted((classes[i], classes[j]))) in pattern.perpendicular:
             leg.add(("perp", i, j))
-    for g, group in enumerate(pattern.concurrent):
+    for group in pattern.concurrent:
         leg.add(("conc", tuple(group)))
+    for g, group in enumerate(centre_groups(pattern)):   # groups, then single R axes
         if centres.get(g) == "common":
             assembly.add(("common", tuple(group)))
     conditioned = []
@@ -214,7 +216,7 @@ def mechanism_legs(patterns, assembly) -> list:
     class of every leg)."""
     if isinstance(assembly, AssemblyChoice):
         directions, centres = dict(assembly.directions), dict(assembly.centres)
-        return [leg_writing(p, directions, centres) for p in patterns]
+        return [leg_writing(p, directions, centres, shared=assembly.shared) for p in patterns]
     legs = []
     for p in patterns:
         directions = {c: assembly.direction for c in rotation_classes(p)}

@@ -230,8 +230,9 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     """
     key, a, b, n, allow_idle, expected = task
     pattern = parse_key(key)
-    options = sorted(assembly_options(pattern, prismatic=a < 3),
-                     key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
+    options = sorted(assembly_options(pattern, prismatic=a < 3, lines=a < 3, shared=a < 3),
+                     key=lambda s: (sum(1 for _, c in s.directions + s.centres if c != "general"),
+                                    s.shared))
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,

@@ -20,7 +20,7 @@ from gapoc.analysis import analyze
 from gapoc.notation import build_mechanism, parse_structure
 from gapoc.exact import cross, dot, is_zero, rank, sub
 from gapoc.mechanism import branch_pairs
-from gapoc.synth.assembly import assembly_options, assembly_text
+from gapoc.synth.assembly import assembly_options, assembly_text, centre_groups
 from gapoc.synth.normal_form import SAME, SEPARATOR
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.targets import parse_target
@@ -64,9 +64,13 @@ EXPECTED_NAMES = {
 }
 
 
-#: (target, name) the runs above do not name yet: with right angles left out of the 1T2R run
-#: (CI's budget) no row is named 3-RPS (its legs have R ⊥ P); strict, so that a fix shows
-KNOWN_GAPS = {("1T2R", "3-RPS"): "1T2R run without right angles: no row named 3-RPS yet"}
+#: (target, name) the runs above cannot name: the 3-RPS family needs the right angle R ⊥ P
+#: in its legs, and the 1T2R run leaves right angles out (CI's budget).  Not a naming fault:
+#: without R ⊥ P the P of R-P-S turns about R1, its constraint force (through the S centre,
+#: ⊥ the P, meeting R1) leaves every plane ⊥ d, and no R-P-S row is 1T2R (3-PRS needs no
+#: right angle: its P keeps its direction, so [1∥d] puts every force ⊥ d).  Strict, so that
+#: a run with right angles shows.
+KNOWN_GAPS = {("1T2R", "3-RPS"): "1T2R run without right angles: 3-RPS needs R ⊥ P in its legs"}
 
 
 def _named_cases():
@@ -172,10 +176,16 @@ def _honours(mechanism, pattern, assembly) -> list:
             broken.append(f"class {c}: not parallel across legs")
         if condition == "normal" and rank(axes) > 2:
             broken.append(f"class {c}: no common normal across legs")
+    if assembly.shared:
+        normal = [pairs[pattern.classes.index(c)].direction for pairs in legs
+                  for c, condition in assembly.directions if condition == "normal"]
+        if rank(normal) > 2:
+            broken.append("the normal classes: no one common normal across legs")
+    groups = centre_groups(pattern)
     for g, condition in assembly.centres:
         if condition == "common":
             lines = [(pairs[i].direction, pairs[i].point) for pairs in legs
-                     for i in pattern.concurrent[g]]
+                     for i in groups[g]]
             if not _concurrent(lines):
                 broken.append(f"group {g}: no common point across legs")
     return broken

@@ -16,6 +16,7 @@ Examples
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import math
 import random
@@ -57,23 +58,54 @@ def expand_joint(joint, leg_index: int):
         p = _vector(joint["point"])
         return [("R", _integer_direction(a), p) for a in joint["axes"]]
     if kind == "S":
-        p = _vector(joint["point"])
-        rng = random.Random(1000 + leg_index)
-        while True:
-            axes = [tuple(rng.randint(-9, 9) for _ in range(3)) for _ in range(3)]
-            if geometry.rank(axes) == 3:
-                return [("R", a, p) for a in axes]
+        return _s_axes(_vector(joint["point"]), random.Random(1000 + leg_index), ())
     raise geometry.OutsideVocabulary(f"joint type {kind}")
 
 
+def _s_axes(centre, rng, others):
+    """Three R's through ``centre`` whose directions carry no relation: none parallel or
+    perpendicular to each other or to an axis of ``others`` (the leg's other joints), and
+    every R of ``others`` meets all three or none (it meets them all when it passes
+    through the centre).  An S has no axes of its own: a right angle between a drawn
+    axis and another joint would be a relation of the reader's drawing, not of the row
+    (and differ from leg to leg: "legs with different in-leg relations")."""
+    while True:
+        axes = [tuple(rng.randint(-9, 9) for _ in range(3)) for _ in range(3)]
+        if geometry.rank(axes) == 3 and _generic(centre, axes, others):
+            return [("R", a, centre) for a in axes]
+
+
+def _generic(centre, axes, others) -> bool:
+    for a, b in itertools.combinations(axes, 2):
+        if geometry.dot(a, b) == 0:
+            return False
+    for kind, s, p in others:
+        for a in axes:
+            if geometry.parallel(a, s) or geometry.dot(a, s) == 0:
+                return False
+        if kind == "R":
+            meets = {geometry.dot(geometry.sub(p, centre), geometry.cross(a, s)) == 0
+                     for a in axes}
+            if len(meets) > 1:
+                return False
+    return True
+
+
 def legs_of(document):
-    """The legs (tuples of R/P joints) of a parsed ``gapoc.mechanism/1`` document."""
+    """The legs (tuples of R/P joints) of a parsed ``gapoc.mechanism/1`` document.
+
+    The three axes of an S are drawn last, generic against the leg's other joints
+    (:func:`_s_axes`)."""
     legs = []
     for k, branch in enumerate(document["branches"]):
-        joints = []
-        for joint in branch["joints"]:
-            joints.extend(expand_joint(joint, k))
-        legs.append(tuple(joints))
+        parts = [None if joint["type"] == "S" else expand_joint(joint, k)
+                 for joint in branch["joints"]]
+        rng = random.Random(1000 + k)
+        for i, joint in enumerate(branch["joints"]):
+            if joint["type"] == "S":
+                others = [j for part in parts if part for j in part]
+                parts[i] = _s_axes(_vector(joint["point"]), rng, others)
+        legs.append(tuple(j for part in parts for j in part))
     return tuple(legs)
 
 
