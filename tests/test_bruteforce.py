@@ -287,6 +287,24 @@ def test_compound_joints_are_read_as_their_pairs():
                                  "pitch": 1}, 0)
 
 
+def test_the_axes_of_an_s_carry_no_relation_of_their_own():
+    # an R-S leg in twenty legs: an S axis drawn ⊥ or ∥ the R axis in one leg only would make
+    # the legs differ ("legs with different in-leg relations": read as outside)
+    legs = [[{"type": "R", "axis": [1, 0, 0], "point": [0, 0, 0]},
+             {"type": "S", "point": [0, 3, 1]}] for _ in range(20)]
+    mechanism = gapoc_rows.legs_of({"branches": [{"joints": j} for j in legs]})
+    atoms = {geometry.leg_atoms(leg) for leg in mechanism}
+    assert len(atoms) == 1
+    assert {a[0] for a in atoms.pop()} == {"meet"}        # the S axes meet each other only
+    # an R through the centre meets all three axes; one off it none
+    through = [[{"type": "S", "point": [1, 1, 1]},
+                {"type": "R", "axis": [1, 2, 0], "point": [2, 3, 1]}] for _ in range(5)]
+    mechanism = gapoc_rows.legs_of({"branches": [{"joints": j} for j in through]})
+    assert {geometry.leg_atoms(leg) for leg in mechanism} == {frozenset(
+        ("meet", i, j) for i in range(4) for j in range(i + 1, 4))}
+    assert len(geometry.mechanism_atoms(mechanism)) > 0
+
+
 RECORDED = json.loads((BRUTEFORCE / "recorded.json").read_text(encoding="utf-8")) \
     if (BRUTEFORCE / "recorded.json").is_file() else {}
 
