@@ -84,23 +84,26 @@ class Catalogue:
 
     @property
     def disagreements(self) -> tuple:
-        """With ``check_rules``: ``(key, engine numbers, rules' numbers)`` of every branch
-        pattern where Yang's rules and the GA engine differ (empty when they agree)."""
+        """With ``check_rules``: ``(key, engine, rules)`` of every branch pattern where Yang's
+        rules and the GA engine differ (empty when they agree): the numbers, else the
+        qualified texts where the rules' texts decide, or ``"kept"``/``"dropped"`` where the
+        engine's selection and the rules-first selection differ."""
         return self._results[0].disagreements if self._results else ()
 
     def write(self, out_dir, *, keep_rejected: bool = False, sort: str | None = None,
               filters: Mapping[str, Any] | None = None, page: bool = True,
-              jobs: int = 1) -> None:
+              jobs: int = 1, cache: bool = True) -> None:
         """Write ``catalogue.csv``, ``mechanisms/<id>.json`` and the page into ``out_dir``.
 
         The same files as the command line: rows in catalogue order or by the
         ``sort`` column, kept by ``filters`` (see :func:`gapoc.synth.output.write_outputs`);
-        ``page`` writes ``index.html`` with ``sketches/`` (drawn by ``jobs`` workers).
+        ``page`` writes ``index.html`` with ``sketches/`` (drawn by ``jobs`` workers and
+        kept in ``$GAPOC_CACHE`` unless ``cache`` is false).
         """
         from .output import write_outputs
 
         write_outputs(list(self._results), out_dir, keep_rejected=keep_rejected, sort=sort,
-                      filters=filters, page=page, jobs=jobs)
+                      filters=filters, page=page, jobs=jobs, cache=cache)
 
     def summary(self) -> str:
         """The terminal summary the CLI prints (one table per target)."""
@@ -118,14 +121,15 @@ def rule_check_text(disagreements, limit: int = 20) -> str:
     >>> print(rule_check_text(()))
     check-rules: Yang's rules and the GA engine agree on every pattern
     >>> print(rule_check_text([("R.R|0.0|||", (2, 1, 1, 2), (2, 1, 1, 1))]))
-    check-rules: 1 pattern where Yang's rules and the GA engine disagree (engine → rules, numbers dim r t span):
+    check-rules: 1 pattern where Yang's rules and the GA engine disagree (engine → rules: numbers dim r t span, text, or selection):
       R.R|0.0|||  (2, 1, 1, 2) → (2, 1, 1, 1)
     """
     if not disagreements:
         return "check-rules: Yang's rules and the GA engine agree on every pattern"
     count = len(disagreements)
     lines = [f"check-rules: {count} pattern{'s' if count != 1 else ''} where Yang's rules and "
-             f"the GA engine disagree (engine → rules, numbers dim r t span):"]
+             f"the GA engine disagree (engine → rules: numbers dim r t span, text, or "
+             f"selection):"]
     lines += [f"  {key}  {engine} → {rules}" for key, engine, rules in disagreements[:limit]]
     if count > limit:
         lines.append(f"  ... {count - limit} more (Catalogue.disagreements lists them all)")

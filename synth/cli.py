@@ -56,7 +56,8 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--allow-idle", is_flag=True, help="Keep mechanisms with idle motions.")
 @click.option("--mixed", is_flag=True,
               help="Also mechanisms whose legs are different branch types: every multiset "
-                   "of leg POC classes, uniform assembly conditions.")
+                   "of leg POC classes, each leg's conditions against one common d and o, "
+                   "pruned by Yang's intersection rules.")
 @click.option("--keep-rejected", is_flag=True,
               help="Also write rows that finite motion rejected, with the reason.")
 @click.option("--jobs", type=int, default=None, show_default="all cores",
@@ -64,13 +65,14 @@ def _target_texts(targets, targets_file) -> list:
 @click.option("--backend", type=click.Choice(["loky", "dask"]), default="loky",
               show_default=True)
 @click.option("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address.")
-@click.option("--no-cache", is_flag=True, help="Recompute the branch library.")
+@click.option("--no-cache", is_flag=True, help="Recompute everything: branch library, per-task results, sketches.")
 @click.option("--max-perpendicular", type=int, default=None, metavar="N",
               help="Most right angles (perpendicular class pairs, any two classes) per branch "
                    "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")
 @click.option("--check-rules", is_flag=True,
               help="Run the GA engine on every branch pattern and report where Yang's union "
-                   "rules disagree (the rows are the same as without it).")
+                   "rules disagree (the rows are the same as without it); with --mixed, "
+                   "build every mixed assembly and count those the pruning would lose.")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @click.option("--sort", metavar="COLUMN",
               help="Order the CSV and the page by this column (default: the practical score).")
@@ -116,7 +118,7 @@ def synthesize(targets, targets_file, out_dir, branches, max_joints, with_helica
                         joint_types=tuple(j.strip() for j in joint_types.split(",")
                                           if j.strip()))
         catalogue.write(out_dir, keep_rejected=keep_rejected, sort=sort, filters=filters,
-                        page=not no_page, jobs=jobs)
+                        page=not no_page, jobs=jobs, cache=not no_cache)
     except GapocError as error:
         fail(error, FLAGS)
     if not quiet:

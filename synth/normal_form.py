@@ -212,17 +212,13 @@ def _normal_leg(word, leg, assembly):
 def mechanism_legs(patterns, assembly) -> list:
     """The writing of every leg of a row: ``patterns`` one per leg, ``assembly`` an
     :class:`~gapoc.synth.assembly.AssemblyChoice` (symmetric row, a direction per class)
-    or a :class:`~gapoc.synth.mixed.MixedAssembly` (one direction for every rotation
-    class of every leg)."""
+    or a :class:`~gapoc.synth.mixed.MixedAssembly` (each leg's classes against one
+    common direction)."""
     if isinstance(assembly, AssemblyChoice):
         directions, centres = dict(assembly.directions), dict(assembly.centres)
         return [leg_writing(p, directions, centres, shared=assembly.shared) for p in patterns]
-    legs = []
-    for p in patterns:
-        directions = {c: assembly.direction for c in rotation_classes(p)}
-        centres = {g: assembly.centre for g in range(len(p.concurrent))}
-        legs.append(leg_writing(p, directions, centres, shared=True))
-    return legs
+    return [leg_writing(p, dict(assembly.leg(i).directions), dict(assembly.leg(i).centres),
+                        shared=True) for i, p in enumerate(patterns)]
 
 
 def mechanism_key(legs) -> tuple:
@@ -374,7 +370,15 @@ def collapse_rows(pairs):
             best[0]["variants"] = SEPARATOR.join(str(e[0]["structure"]) for e in group[1:])
         kept.append(best)
         members[id(best[0])] = [e[0] for e in group]
-    families = {id(s[0]): [f for f in kept if f is not s and is_special_case(f[2], s[2])
+    # a family and its special case have the same legs' joints (swaps keep them): compare
+    # only rows of one such signature, in the order of ``kept``
+    signature = {id(entry[0]): (len(entry[2]), tuple(_joint_counts(entry[2])))
+                 for entry in kept}
+    by_joints = {}
+    for entry in kept:
+        by_joints.setdefault(signature[id(entry[0])], []).append(entry)
+    families = {id(s[0]): [f for f in by_joints[signature[id(s[0])]]
+                           if f is not s and is_special_case(f[2], s[2])
                            and _is_mixed(f[0]) == _is_mixed(s[0])]
                 for s in kept}
     specials = {key for key, found in families.items() if found}

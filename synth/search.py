@@ -12,7 +12,7 @@ Stages (each counted in :attr:`SynthesisResult.counts`):
    equals the target's dimension (no idle motion unless asked), a second
    independent instance agrees (a third breaks a tie), and no weaker
    assembly of the same branches already does it; with ``mixed``, the same
-   for legs of different types (:mod:`gapoc.synth.mixed`);
+   for legs of different types (:mod:`gapoc.synth.mixed_search`);
 4. verification: the full-cycle analysis (finite motion of the whole
    mechanism) must confirm type and DOF; rows that fail are counted and left
    out (or written with their reason).
@@ -44,8 +44,7 @@ from .assembly import (assembly_options, assembly_text, assembly_words,
                        structure_notation)
 from .branches import generic_reference_point, instance_seed
 from .library import build_library, cache_directory
-from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_assembly_symbols,
-                    mixed_assembly_words, mixed_leg_sets, mixed_structure)
+from .mixed import mixed_assembly_symbols, mixed_assembly_words, mixed_structure
 from .naming import known_name
 from .normal_form import collapse_rows
 from .parallel import chunked, run_tasks
@@ -54,8 +53,8 @@ from .targets import default_branch_count, parse_target, target_name
 from .task_cache import TaskCache, cached_results
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
-           "float_screen_numbers", "evaluate_assemblies", "evaluate_mixed", "verify_candidate",
-           "AssemblyTask", "MixedTask", "VerifyTask", "CSV_FIELDS"]
+           "float_screen_numbers", "evaluate_assemblies", "verify_candidate",
+           "AssemblyTask", "VerifyTask", "CSV_FIELDS"]
 
 CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "branch_poc",
               "assembly", "assembly_symbols", "platform_poc", "type", "dof", "xi",
@@ -70,16 +69,6 @@ class AssemblyTask(NamedTuple):
     a: int
     b: int
     n: int
-    allow_idle: bool
-    expected: tuple
-
-
-class MixedTask(NamedTuple):
-    """One mixed leg set to assemble (one key per leg) and the legs' POC numbers."""
-
-    keys: tuple
-    a: int
-    b: int
     allow_idle: bool
     expected: tuple
 
@@ -303,31 +292,11 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
     return sorted((o for o, _ in accepted), key=order.get), evaluated
 
 
-def _mixed_seed(keys, assembly=None, salt=0):
-    text = "+".join(keys)
-    if assembly is not None and not assembly.is_general:
-        text += f"#{assembly.direction}/{assembly.centre}"
-    return instance_seed(text, salt)
-
-
-def evaluate_mixed(task: MixedTask) -> tuple[tuple, list]:
-    """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...])``,
-    minimal by geometry as in :func:`evaluate_assemblies`."""
-    keys, a, b, allow_idle, expected = task
-    patterns = [parse_key(k) for k in keys]
-
-    def build(option):
-        return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
-                                                  expected, assembly=option)
-
-    accepted, _ = _minimal_assemblies(mixed_assembly_options(patterns), build, is_weaker_mixed,
-                                      a, b, allow_idle)
-    return keys, accepted
-
-
 def _build_candidate(key, assembly, n, expected):
     """The mechanism and structure text of a symmetric (key) or mixed (tuple of keys) row."""
     if isinstance(key, tuple):
+        from .mixed_search import _mixed_seed
+
         patterns = [parse_key(k) for k in key]
         structure = mixed_structure(patterns, assembly)
         mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly), expected,
@@ -371,7 +340,8 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
         if mixed else structure_text(pattern),
         "branch_poc": " | ".join(br["poc"] for br in report["branches"])
         if mixed else report["branches"][0]["poc"],
-        "assembly": mixed_assembly_words(assembly) if mixed else assembly_words(pattern, assembly),
+        "assembly": mixed_assembly_words(patterns, assembly) if mixed
+        else assembly_words(pattern, assembly),
         "assembly_symbols": mixed_assembly_symbols(patterns, assembly) if mixed
         else assembly_text(pattern, assembly),
         "platform_poc": platform["poc"],
@@ -395,19 +365,6 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     return row, mechanism
 
 
-def _mixed_candidates(library, candidates, n, a, b, allow_idle, run):
-    """Accepted mixed leg sets (one per class multiset, general assembly) and the counts."""
-    leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
-    described = dict(leg_sets)
-    tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys))
-             for keys, _ in leg_sets]
-    results = run(_evaluate_mixed_chunk, chunked(tasks, 8))
-    accepted = [(keys, option) for chunk in results for keys, options in chunk
-                for option in options]
-    return accepted, described, {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
-                                 "mixed_accepted": len(accepted)}
-
-
 def branch_candidates(library, a: int, b: int) -> list[str]:
     """Kept branch keys that can contain aTbR: at least ``a`` translations and ``b``
     rotations, and dim < 6 unless the target is 6-dimensional (a 6-dimensional
@@ -426,8 +383,11 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     """Run the whole synthesis for one target (see the module docstring).
 
     With ``mixed``, also mechanisms whose legs have different POC sets: one
-    representative mechanism per multiset of POC classes and minimal uniform
-    assembly (:mod:`gapoc.synth.mixed`).  The branch library is built for
+    representative mechanism per multiset of POC classes and minimal assembly
+    of the per-leg vocabulary, pruned by Yang's intersection rules
+    (:mod:`gapoc.synth.mixed`, :mod:`gapoc.synth.mixed_rules`); with
+    ``check_rules`` every mixed option is built and the accepted ones the
+    rules would drop are counted (``mixed_rule_disagreements``).  The branch library is built for
     this target (rules first, :mod:`gapoc.synth.library`; the engine on
     every pattern with ``check_rules``) unless ``library`` is given, built
     with the same options for a set of targets that includes this one.
@@ -482,8 +442,10 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             return run_tasks(function, chunks, jobs=jobs, backend=backend, scheduler=scheduler,
                              label="mixed", progress=progress)
 
-        mixed_sets, leg_classes, mixed_counts = _mixed_candidates(library, candidates, n, a, b,
-                                                                  allow_idle, run)
+        from .mixed_search import mixed_candidates
+
+        mixed_sets, leg_classes, mixed_counts = mixed_candidates(library, candidates, n, a, b,
+                                                                 allow_idle, run, check_rules)
         for keys, option in mixed_sets:
             accepted.append((keys, option))
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
@@ -530,7 +492,3 @@ def _evaluate_chunk(tasks):
 
 def _verify_chunk(tasks):
     return [verify_candidate(t) for t in tasks]
-
-
-def _evaluate_mixed_chunk(tasks):
-    return [evaluate_mixed(t) for t in tasks]
