@@ -82,7 +82,9 @@ def draw_directions(pattern, choice, d, rng: random.Random) -> dict | None:
 
     A class ∥ d is d; every other class is drawn in the plane (or line) ⊥
     the classes it is declared ⊥ that have been drawn, and ⊥ d when its
-    condition says so.  None when a draw leaves no direction.
+    condition says so.  None when a draw leaves no direction.  ``d`` is one
+    vector, or a dict giving each conditioned class its own (a symmetric
+    assembly's direction per class, :mod:`gapoc.synth.assembly_rules`).
 
     >>> from gapoc.synth.patterns import parse_key
     >>> from gapoc.synth.assembly import AssemblyChoice
@@ -98,12 +100,14 @@ def draw_directions(pattern, choice, d, rng: random.Random) -> dict | None:
         [c for c in classes if conditions.get(c) != "parallel"]
     out = {}
     for c in order:
+        stated = conditions.get(c) in ("parallel", "normal")
+        target = tuple(d[c] if isinstance(d, dict) else d) if stated else None
         if conditions.get(c) == "parallel":
-            out[c] = tuple(d)
+            out[c] = target
             continue
         against = [out[x] for x in out if tuple(sorted((c, x))) in pattern.perpendicular]
         if conditions.get(c) == "normal":
-            against.append(tuple(d))
+            against.append(target)
         vector = _random_in(_orthogonal(against), rng)
         if vector is None:
             return None

@@ -63,7 +63,12 @@ CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "b
 
 
 class AssemblyTask(NamedTuple):
-    """One branch key to assemble: ``n`` copies, target aTbR, the branch's POC numbers."""
+    """One branch key to assemble: ``n`` copies, target aTbR, the branch's POC numbers.
+
+    ``prune``: drop the options Yang's intersection rules rule out before
+    building them (:mod:`gapoc.synth.assembly_rules`); False builds every
+    option of the vocabulary (the check mode).
+    """
 
     key: str
     a: int
@@ -71,6 +76,7 @@ class AssemblyTask(NamedTuple):
     n: int
     allow_idle: bool
     expected: tuple
+    prune: bool = True
 
 
 class VerifyTask(NamedTuple):
@@ -217,11 +223,16 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     Minimal by geometry (:func:`_minimal_assemblies`): an option is kept only
     when no accepted option's instance is weaker than (or the same as) its own.
     """
-    key, a, b, n, allow_idle, expected = task
+    key, a, b, n, allow_idle, expected, prune = task
     pattern = parse_key(key)
     options = sorted(assembly_options(pattern, prismatic=a < 3, lines=a < 3, shared=a < 3),
                      key=lambda s: (sum(1 for _, c in s.directions + s.centres if c != "general"),
                                     s.shared))
+    if prune:
+        from .assembly_rules import AssemblyScreen
+
+        screen = AssemblyScreen(pattern, expected, n, a, b, seed=key)
+        options = [o for o in options if screen.allows(o)]
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
