@@ -2,12 +2,17 @@
 
 The symmetric search (:func:`gapoc.synth.search.evaluate_assemblies`) tries
 every assembly of the vocabulary (:func:`gapoc.synth.assembly.assembly_options`).
-Before any instance is built, an option is dropped when the intersection of
-the legs' rotation sets ``∩ R_i`` has fewer than ``b`` dimensions or that of
-their independent translations ``∩ T_i`` fewer than ``a``: the platform's
-rotations lie in ``∩ R_i`` and its independent translations are exactly
-``∩ T_i`` (:mod:`gapoc.synth.mixed_rules`, which draws ``R_i`` and ``T_i``
-of one leg from its classes' directions and Yang's union-rule atoms).
+Before any instance is built, every option of a pattern is dropped when a
+dimension bound rules it out whatever the assembly (``n`` subspaces of
+dimension ``k`` of R^m meet in at least ``n k − m (n − 1)`` dimensions: the
+legs' motions in G^6 against ``a + b``, their independent translations in
+R³ against ``a``, which the platform's translations equal), and an option
+is dropped when the intersection of the legs' rotation sets ``∩ R_i`` has
+fewer than ``b`` dimensions or that of their independent translations
+``∩ T_i`` fewer than ``a``: the platform's rotations lie in ``∩ R_i`` and
+its independent translations are exactly ``∩ T_i``
+(:mod:`gapoc.synth.mixed_rules`, which draws ``R_i`` and ``T_i`` of one leg
+from its classes' directions and Yang's union-rule atoms).
 
 What a symmetric option fixes across legs is a vector per conditioned class
 (:func:`common_vectors`): a class ∥ d has one direction in every leg (the
@@ -100,6 +105,11 @@ class AssemblyScreen:
         self.pattern, self.numbers = pattern, tuple(numbers)
         self.n, self.a, self.b, self.seed = n, a, b, seed
         self._spaces = {}
+        dim, _, translations, _ = self.numbers
+        #: no assembly can help: n subspaces of dimension k in R^m meet in at least
+        #: n k − m (n − 1) dimensions (the platform's in G^6, its translations in R³)
+        self.hopeless = (n * translations - 3 * (n - 1) > a
+                         or n * dim - 6 * (n - 1) > a + b)
 
     def spaces(self, choice) -> tuple:
         """``(∩ R_i, ∩ T_i)`` over the legs under ``choice`` (drawn once per direction
@@ -133,6 +143,8 @@ class AssemblyScreen:
 
     def allows(self, choice) -> bool:
         """Whether the option can give the target by the intersection rules."""
+        if self.hopeless:
+            return False
         rotations, translations = self.spaces(choice)
         return rotations.dim >= self.b and translations.dim >= self.a
 
@@ -167,3 +179,4 @@ def dropped_but_accepted(task) -> list:
         if _accepted_generically(_memo(build), a, b, allow_idle)[0]:
             out.append(option)
     return out
+

@@ -65,3 +65,14 @@ def test_one_point_keeps_the_translations_two_points_free_them():
     through = AssemblyChoice(((0, "general"),), ((0, "common"),))
     assert screen.spaces(general) == screen.spaces(through)
     assert screen.allows(general) is screen.allows(through) is False
+
+
+def test_legs_with_every_translation_make_no_2t1r():
+    # three legs of t³ meet in t³ whatever the assembly: no option is built
+    key = "P.P.R.R|0.1.2.2|||"
+    numbers = branch_record(key).numbers
+    assert numbers[2] == 3
+    screen = AssemblyScreen(parse_key(key), numbers, 3, 2, 1, seed=key)
+    assert screen.hopeless
+    assert not any(screen.allows(o) for o in assembly_options(parse_key(key)))
+    assert not AssemblyScreen(parse_key(key), numbers, 3, 3, 1, seed=key).hopeless
