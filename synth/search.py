@@ -243,7 +243,18 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
 
 def ordered_options(pattern, a: int) -> list:
     """The assembly options of ``pattern`` for a target with ``a`` translations, weakest
-    first (fewest conditions)."""
+    first (fewest conditions; at equal count one d per class before a shared d).
+
+    With fewer than three translations the vocabulary also aligns prismatic
+    directions, puts a lone R axis through a common point and makes classes ⊥ one
+    shared d (:func:`~gapoc.synth.assembly.assembly_options`).
+
+    >>> rpp = parse_key("R.P.P|0.0.1|||")
+    >>> len(ordered_options(rpp, 3)), len(ordered_options(rpp, 2))
+    (3, 20)
+    >>> ordered_options(rpp, 2)[0].is_general
+    True
+    """
     return sorted(assembly_options(pattern, prismatic=a < 3, lines=a < 3, shared=a < 3),
                   key=lambda s: (sum(1 for _, c in s.directions + s.centres if c != "general"),
                                  s.shared))

@@ -32,9 +32,10 @@ sharing, so ``--check-rules`` writes the same files as the default run.
 
 The assembly stage is shared the same way, one step earlier: branch keys
 whose legs are one chain (the same normal leg, :func:`normal_leg`) have the
-same assemblies, class for class and concurrent group for group under the
-axis matching, so only the first key of each such set is assembled and the
-others' accepted options are read through :func:`map_options`
+same assemblies under the axis matching (what an option states on the axes:
+directions of its classes, one shared d, concurrent groups and lone R axes
+through a common point), so only the first key of each such set is assembled
+and the others' accepted options are read through :func:`map_options`
 (:func:`evaluate_sharing_twins`; with ``check`` every key is assembled too and
 the readings compared, ``assembly_twin_disagreements``).
 
@@ -58,12 +59,12 @@ from gapoc.rules.actuation import choose_actuation
 from gapoc.structure import joint_name
 
 from .assembly import assembly_text, assembly_words, structure_notation, structure_value
-from .normal_form import (_order, leg_writing, mechanism_key, mechanism_legs, normal_leg,
-                          orbit_origins)
+from .normal_form import (_order, _renumber, leg_writing, mechanism_key, mechanism_legs,
+                          normal_leg, orbit_origins)
 from .patterns import parse_key, structure_text
 
 __all__ = ["axis_permutation", "pair_labels", "predicted_row", "verify_sharing_twins",
-           "map_options", "evaluate_sharing_twins"]
+           "option_atoms", "map_options", "evaluate_sharing_twins"]
 
 #: the pairs a joint letter of the notation stands for (see :func:`gapoc.mechanism.pairs_of`)
 _PAIR_SUFFIXES = {"C": ("r", "p"), "U": ("a", "b"), "S": ("x", "y", "z")}
@@ -256,47 +257,65 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None, share: 
     return results, counts
 
 
+#: the fields of an :class:`~gapoc.synth.assembly.AssemblyChoice` the axis matching
+#: carries over; an option with any other field set is not matched (assembled in full)
+_MATCHED_FIELDS = frozenset({"directions", "centres", "shared"})
+
+
+def option_atoms(pattern, option, position=None) -> frozenset:
+    """The assembly atoms of ``option`` on the axes of ``pattern``
+    (:func:`~gapoc.synth.normal_form.leg_writing`: every axis ⊥ or ∥ its d, the axes
+    through a common point, the pairs of axes ⊥ one shared d), with axis ``i`` renumbered
+    ``position[i]``.
+
+    >>> from gapoc.synth.assembly import AssemblyChoice
+    >>> rpp = parse_key("R.P.P|0.0.1|||")
+    >>> sorted(option_atoms(rpp, AssemblyChoice(((0, "normal"), (1, "normal")),
+    ...                                         ((0, "common"),), shared=True), (1, 0, 2)))
+    [('common', (1,)), ('normal', 0), ('normal', 1), ('normal', 2), ('same', 0, 2), \
+('same', 1, 2)]
+    """
+    atoms = leg_writing(pattern, dict(option.directions), dict(option.centres),
+                        shared=option.shared)[2]
+    return _renumber(atoms, position or range(pattern.size))
+
+
 def map_options(accepted, primary_task, task, options_of):
     """The options of ``task``'s key that are ``accepted`` (options of ``primary_task``'s key,
     one chain of legs) under the axis matching, in ``options_of(pattern, a)`` order; None
-    when an option has no counterpart.
+    when an option has no counterpart, or two options of ``task``'s key state the same.
 
-    >>> from gapoc.synth.assembly import AssemblyChoice, assembly_options
-    >>> from gapoc.synth.search import AssemblyTask
-    >>> first = AssemblyTask("R.P.P|0.0.1|||", 2, 1, 3, False, None)
-    >>> second = AssemblyTask("P.R.P|0.0.1|||", 2, 1, 3, False, None)
-    >>> option = AssemblyChoice(((0, "parallel"), (1, "general")), ())
-    >>> map_options([option], first, second, lambda p, a: assembly_options(p))
-    [AssemblyChoice(directions=((0, 'parallel'), (1, 'general')), centres=())]
+    An option is matched by what it states on the axes (:func:`option_atoms`): its
+    classes' directions, its centres (concurrent groups and lone R axes through a
+    common point) and a shared d are carried over together.
+
+    >>> from gapoc.synth.assembly import AssemblyChoice
+    >>> from gapoc.synth.search import AssemblyTask, ordered_options
+    >>> first = AssemblyTask("R.P.P|0.0.1|||", a=2, b=1, n=3, allow_idle=False, expected=None)
+    >>> second = first._replace(key="P.R.P|0.0.1|||")
+    >>> option = AssemblyChoice(((0, "parallel"), (1, "general")), ((0, "general"),))
+    >>> map_options([option], first, second, ordered_options)
+    [AssemblyChoice(directions=((0, 'parallel'), (1, 'general')), centres=((0, 'general'),), \
+shared=False)]
+    >>> third = first._replace(key="R.P.R|0.1.0|||")      # not a writing of the same chain
+    >>> map_options([option], first, third, ordered_options) is None
+    True
     """
     source, target = parse_key(primary_task.key), parse_key(task.key)
     origin = axis_permutation(leg_writing(source), leg_writing(target))
-    if origin is None:
+    if origin is None or any(getattr(option, f.name) for option in accepted
+                             for f in fields(option) if f.name not in _MATCHED_FIELDS):
         return None
-    classes = {}
+    position = [0] * len(origin)
     for p, axis in enumerate(origin):
-        if classes.setdefault(source.classes[axis], target.classes[p]) != target.classes[p]:
-            return None
-    if len(set(classes.values())) != len(classes):
-        return None
-    position = {axis: p for p, axis in enumerate(origin)}
-    target_groups = {tuple(sorted(g)): k for k, g in enumerate(target.concurrent)}
-    groups = {g: target_groups.get(tuple(sorted(position[a] for a in group)))
-              for g, group in enumerate(source.concurrent)}
+        position[axis] = p
     options = options_of(target, task.a)
-    by_value = {(frozenset(o.directions), frozenset(o.centres)): o for o in options}
-    out = []
-    for option in accepted:
-        if any(getattr(option, f.name) for f in fields(option)
-               if f.name not in ("directions", "centres")):
-            return None                  # a kind of option this matching does not know
-        if any(groups[g] is None for g, _ in option.centres):
-            return None
-        found = by_value.get((frozenset((classes[c], cond) for c, cond in option.directions),
-                              frozenset((groups[g], cond) for g, cond in option.centres)))
-        if found is None:
-            return None
-        out.append(found)
+    by_atoms = {option_atoms(target, o): o for o in options}
+    if len(by_atoms) != len(options):
+        return None                      # two options state the same: no one counterpart
+    out = [by_atoms.get(option_atoms(source, option, position)) for option in accepted]
+    if any(o is None for o in out):
+        return None
     order = {o: i for i, o in enumerate(options)}
     return sorted(out, key=order.get)
 
@@ -304,7 +323,8 @@ def map_options(accepted, primary_task, task, options_of):
 def evaluate_sharing_twins(tasks, evaluate, options_of, check: bool = False):
     """``(results, counts)``: ``(key, accepted options, evaluated)`` for every
     :class:`~gapoc.synth.search.AssemblyTask`, as ``evaluate`` (a list of tasks to their
-    results) gives it or read from the first key of the same legs (evaluated 0).  With
+    results) gives it or read from the first key of the same legs and the same other
+    fields (target, legs, idle motions, POC numbers, pruning; evaluated 0).  With
     ``check`` every key is assembled as well and every reading compared; the results stay
     those of the sharing.
 
@@ -316,7 +336,7 @@ def evaluate_sharing_twins(tasks, evaluate, options_of, check: bool = False):
     chains = {}
     for i, task in enumerate(tasks):
         legs = normal_leg(*leg_writing(parse_key(task.key)))
-        chains.setdefault((legs,) + tuple(task[1:]), []).append(i)
+        chains.setdefault((legs, task._replace(key=None)), []).append(i)
     primaries = [members[0] for members in chains.values()]
     full = dict(zip(primaries, run(primaries)))
     read, missing = {}, []

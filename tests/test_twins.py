@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -16,7 +17,7 @@ import pytest
 from gapoc.mechanism import branch_pairs
 from gapoc.synth import search, twins
 from gapoc.synth.assembly import AssemblyChoice, build_parallel_mechanism
-from gapoc.synth.normal_form import leg_writing
+from gapoc.synth.normal_form import leg_writing, mechanism_key, mechanism_legs
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.twins import axis_permutation, pair_labels
 
@@ -61,6 +62,60 @@ def test_pair_labels_are_the_mechanisms(key):
     assert mechanism is not None
     assert pair_labels(pattern, 3, option) == \
         [[p.label for p in branch_pairs(b)] for b in mechanism.branches]
+
+
+@pytest.mark.parametrize("source, target, shared", [
+    ("P.P.R|0.1.1|||", "P.P.R|0.1.0|||", True),                 # the classes renumbered
+    ("P.R.P|0.1.1|||", "P.P.R|0.1.0|||", True),                 # the lone R moves
+    ("R.P.R.R.R|0.0.1.2.3||2-3-4|", "P.R.R.R.R|0.0.1.2.3||2-3-4|", False)])  # C-S, P∥R-S
+def test_lone_r_centres_and_a_shared_d_are_carried_to_a_twin(source, target, shared):
+    # the map once raised KeyError on a lone R through o and refused every shared d
+    first = search.AssemblyTask(source, a=2, b=1, n=3, allow_idle=False, expected=None)
+    second = first._replace(key=target)
+    options = search.ordered_options(parse_key(source), 2)
+    groups = len(parse_key(source).concurrent)
+    assert any(c == "common" for o in options for g, c in o.centres if g >= groups)
+    assert any(o.shared for o in options) == shared
+    for option in options:
+        mapped = twins.map_options([option], first, second, search.ordered_options)
+        assert mapped is not None and len(mapped) == 1
+        assert twins.map_options(mapped, second, first, search.ordered_options) == [option]
+        # the same chain by its normal form, the other way to it
+        assert mechanism_key(mechanism_legs([parse_key(source)] * 3, option)) == \
+            mechanism_key(mechanism_legs([parse_key(target)] * 3, mapped[0]))
+
+
+def test_an_option_the_map_does_not_know_is_assembled_in_full():
+    @dataclass(frozen=True)
+    class Wider(AssemblyChoice):
+        lines: tuple = ()
+
+    first = search.AssemblyTask("R.P.P|0.0.1|||", a=2, b=1, n=3, allow_idle=False, expected=None)
+    second = first._replace(key="P.R.P|0.0.1|||")
+    known = AssemblyChoice(((0, "normal"), (1, "general")), ((0, "general"),))
+    unknown = Wider(known.directions, known.centres, lines=((0, "common"),))
+    assert twins.map_options([known], first, second, search.ordered_options) is not None
+    assert twins.map_options([known, unknown], first, second, search.ordered_options) is None
+
+    def doubled(pattern, a):
+        return search.ordered_options(pattern, a) * 2
+
+    assert twins.map_options([known], first, second, doubled) is None
+
+
+def test_twin_keys_are_assembled_once_per_set_of_task_fields():
+    calls = []
+
+    def evaluate(tasks):
+        calls.extend(tasks)
+        return [(t.key, [], 1) for t in tasks]
+
+    first = search.AssemblyTask("R.P.P|0.0.1|||", a=2, b=1, n=3, allow_idle=False, expected=None)
+    tasks = [first, first._replace(key="P.R.P|0.0.1|||"),
+             first._replace(key="P.R.P|0.0.1|||", prune=False)]
+    _, counts = twins.evaluate_sharing_twins(tasks, evaluate, search.ordered_options)
+    assert [t.key for t in calls] == ["R.P.P|0.0.1|||", "P.R.P|0.0.1|||"]
+    assert counts["assemblies_read_from_a_twin"] == 1
 
 
 def _run(target, check=False, **options):
