@@ -131,8 +131,10 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
 
     One loop-closure matrix: its null space is the mechanism's motion (its
     size is the DOF) and branch 1's twists map it onto the platform's
-    motion.  Ranks use :data:`gapoc.floating.RANK_TOLERANCE` on unit-scaled
-    twists.
+    motion.  Ranks use :data:`gapoc.floating.RANK_TOLERANCE` on unit twists
+    (moments scaled by the mechanism's size, then every twist to length 1:
+    the exact builder's directions can be integers of 14 digits beside ones
+    of 2, and a relative tolerance would take the short twists for zero).
     """
     o = generic_reference_point(mechanism.branches)
     size = float(max([1] + [abs(x - y) for b in mechanism.branches for j in b.joints
@@ -142,6 +144,7 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
     for branch in mechanism.branches:
         rows = np.array([[float(x) for x in twist(p, o)] for p in branch_pairs(branch)])
         rows[:, 3:] /= size
+        rows /= np.linalg.norm(rows, axis=1)[:, None]   # directions of any length: unit twists
         blocks.append(rows.T)
     widths = [blk.shape[1] for blk in blocks]
     closure = np.zeros((6 * (len(blocks) - 1), sum(widths)))

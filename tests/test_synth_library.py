@@ -17,7 +17,7 @@ import pytest
 
 from gapoc.exact import cross, dot, is_zero, sub
 from gapoc.mechanism import branch_pairs
-from gapoc.synth.assembly import assembly_options, build_parallel_mechanism
+from gapoc.synth.assembly import AssemblyChoice, assembly_options, build_parallel_mechanism
 from gapoc.synth.branches import branch_record, instance_seed, weaker_relations
 from gapoc.synth.instances import (build_branch, relations_after_float_motion,
                                    relations_after_motion)
@@ -313,3 +313,23 @@ def test_float_screen_agrees_with_exact_numbers(library4):
                 differ.append((key, option, picked))
     assert compared >= 100
     assert not differ, differ[:5]
+
+
+def test_float_screen_reads_short_twists_beside_long_ones():
+    # three classes ⊥ their own d gave directions of 14 digits beside ones of 2 (2T1R's
+    # vocabulary): the screen read 4 dimensions and 8 freedoms where there are none
+    key = "P.R.R.P|0.1.2.3|0-3,1-2,1-3,2-3|1-2|"
+    option = AssemblyChoice(((0, "normal"), (1, "normal"), (2, "normal"), (3, "general")),
+                            ((0, "general"),))
+    pattern = parse_key(key)
+    compared = 0
+    for salt in range(8):
+        mechanism = build_parallel_mechanism(pattern, 3, option, instance_seed(key, salt),
+                                             expected=branch_record(key).numbers)
+        if mechanism is None:
+            continue
+        compared += 1
+        screen, exact = float_screen_numbers(mechanism), mechanism_numbers(mechanism)
+        assert [screen[k] for k in ("dim", "rotations", "dof")] == \
+            [exact[k] for k in ("dim", "rotations", "dof")]
+    assert compared >= 4
