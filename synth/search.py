@@ -64,7 +64,12 @@ CSV_FIELDS = ("id", "target", "structure", "n_branches", "branch_structures", "b
 
 
 class AssemblyTask(NamedTuple):
-    """One branch key to assemble: ``n`` copies, target aTbR, the branch's POC numbers."""
+    """One branch key to assemble: ``n`` copies, target aTbR, the branch's POC numbers.
+
+    ``prune``: drop the options Yang's intersection rules rule out before
+    building them (:mod:`gapoc.synth.assembly_rules`); False builds every
+    option of the vocabulary (the check mode).
+    """
 
     key: str
     a: int
@@ -72,6 +77,7 @@ class AssemblyTask(NamedTuple):
     n: int
     allow_idle: bool
     expected: tuple
+    prune: bool = True
 
 
 class VerifyTask(NamedTuple):
@@ -125,8 +131,10 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
 
     One loop-closure matrix: its null space is the mechanism's motion (its
     size is the DOF) and branch 1's twists map it onto the platform's
-    motion.  Ranks use :data:`gapoc.floating.RANK_TOLERANCE` on unit-scaled
-    twists.
+    motion.  Ranks use :data:`gapoc.floating.RANK_TOLERANCE` on unit twists
+    (moments scaled by the mechanism's size, then every twist to length 1:
+    the exact builder's directions can be integers of 14 digits beside ones
+    of 2, and a relative tolerance would take the short twists for zero).
     """
     o = generic_reference_point(mechanism.branches)
     size = float(max([1] + [abs(x - y) for b in mechanism.branches for j in b.joints
@@ -136,6 +144,7 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
     for branch in mechanism.branches:
         rows = np.array([[float(x) for x in twist(p, o)] for p in branch_pairs(branch)])
         rows[:, 3:] /= size
+        rows /= np.linalg.norm(rows, axis=1)[:, None]   # directions of any length: unit twists
         blocks.append(rows.T)
     widths = [blk.shape[1] for blk in blocks]
     closure = np.zeros((6 * (len(blocks) - 1), sum(widths)))
@@ -215,9 +224,14 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     Minimal by geometry (:func:`_minimal_assemblies`): an option is kept only
     when no accepted option's instance is weaker than (or the same as) its own.
     """
-    key, a, b, n, allow_idle, expected = task
+    key, a, b, n, allow_idle, expected, prune = task
     pattern = parse_key(key)
     options = ordered_options(pattern, a)
+    if prune:
+        from .assembly_rules import AssemblyScreen
+
+        screen = AssemblyScreen(pattern, expected, n, a, b, seed=key)
+        options = [o for o in options if screen.allows(o)]
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
@@ -229,9 +243,21 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
 
 def ordered_options(pattern, a: int) -> list:
     """The assembly options of ``pattern`` for a target with ``a`` translations, weakest
-    first (fewest conditions)."""
-    return sorted(assembly_options(pattern, prismatic=a < 3),
-                  key=lambda s: sum(1 for _, c in s.directions + s.centres if c != "general"))
+    first (fewest conditions; at equal count one d per class before a shared d).
+
+    With fewer than three translations the vocabulary also aligns prismatic
+    directions, puts a lone R axis through a common point and makes classes ⊥ one
+    shared d (:func:`~gapoc.synth.assembly.assembly_options`).
+
+    >>> rpp = parse_key("R.P.P|0.0.1|||")
+    >>> len(ordered_options(rpp, 3)), len(ordered_options(rpp, 2))
+    (3, 20)
+    >>> ordered_options(rpp, 2)[0].is_general
+    True
+    """
+    return sorted(assembly_options(pattern, prismatic=a < 3, lines=a < 3, shared=a < 3),
+                  key=lambda s: (sum(1 for _, c in s.directions + s.centres if c != "general"),
+                                 s.shared))
 
 
 def _memo(build):
