@@ -230,6 +230,18 @@ def test_a_family_mobile_to_first_order_only_is_found_shaky():
     assert local_motion.local_dof(_instance(planar, assembly)[0], seed=0) == (3, 3)
 
 
+def test_a_first_order_remainder_is_told_from_a_real_direction_at_two_lengths():
+    """P-R-R-P with a U of perpendicular axes (both ⊥ P1) and P1, P4 ⊥ one d: to first
+    order the platform turns about d, as a real 2T1R would; its remainder after projection
+    has a fixed size, which at one step length of 1e-3 passed for a real direction (the
+    brute force then listed it as a family gapoc misses).  The two lengths tell them apart:
+    the real motion is the two translations ⊥ d."""
+    leg = geometry.LegType(("P", "R", "R", "P"), (0, 1, 2, 3),
+                           frozenset({(0, 1), (0, 2), (1, 2)}), ((1, 2),))
+    drawn, _ = _instance(leg, geometry.Assembly(None, frozenset({0, 3}), frozenset()))
+    assert local_motion.local_dof(drawn, seed=0) == (2, 3)
+
+
 def test_the_local_motion_examples_run():
     import doctest
 

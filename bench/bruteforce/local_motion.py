@@ -6,14 +6,17 @@ pose is a smooth point of the configuration set.  A mechanism that is *shaky* at
 pose of its motion (a U asked to turn about a third direction in the plane of its axes,
 which it does to first order only) shows more freedom at first order than it has.
 
-This module reads the motion itself: from the walk's pose, steps of length :data:`STEP`
-along random first-order directions are projected back onto loop closure by Newton's
-method.  A direction the mechanism can really follow survives the projection (the step
-keeps about its length); one it follows to first order only shrinks to the Newton
-tolerance.  The number of surviving directions (singular values of the projected steps
-above :data:`SURVIVES` times the step) is the real DOF.  Where it equals the kernel's
-dimension the pose is a smooth point and the first-order numbers are the real motion's;
-where it is lower they are not.
+This module reads the motion itself: from the walk's pose, steps along random
+first-order directions are projected back onto loop closure by Newton's method, at two
+lengths (:data:`STEPS`).  Divided by its length, a step keeps a singular value of about
+its size along every direction the mechanism really follows, at both lengths; curvature
+leaves values proportional to the length, and a direction followed to first order only
+leaves a remainder of fixed size (about sqrt(Newton tolerance / c), c the coefficient of
+the obstruction), whose value grows tenfold from the longer step to the shorter one.  The
+real DOF counts the values above :data:`SURVIVES` at the longer step that keep their size
+(a ratio in :data:`KEPT`) at the shorter one.  Where it equals the kernel's dimension the
+pose is a smooth point and the first-order numbers are the real motion's; where it is
+lower they are not.
 
 It is a second reading, used by ``compare.py`` to audit the families the synthesiser has
 no row for; the enumeration itself (and its cache) is unchanged.
@@ -42,14 +45,26 @@ import numpy as np
 import geometry
 import motion
 
-__all__ = ["STEP", "SURVIVES", "local_dof", "redraw", "real_verdict"]
+__all__ = ["STEPS", "SURVIVES", "KEPT", "local_dof", "redraw", "real_verdict"]
 
-#: the length of a probing step in joint space
-STEP = 1e-3
-#: a projected step counts when a singular value of the steps, divided by STEP, is above
-#: this: one followed to first order only leaves about sqrt(Newton tolerance) / STEP ≈ 3e-3,
-#: a real one about 1
+#: the two lengths of the probing steps in joint space, longer first
+STEPS = (1e-2, 1e-3)
+#: a normalised singular value at the longer step counts when it is above this ...
 SURVIVES = 0.1
+#: ... and its ratio (shorter step / longer step) lies in this range: about 1 for a real
+#: direction, about 0.1 for curvature, about 10 for a first-order-only remainder
+KEPT = (0.5, 2.0)
+
+
+def _steps(legs, q, kernel, length, seed):
+    probe = np.random.default_rng(seed)
+    out = []
+    for _ in range(kernel.shape[1] + 4):
+        direction = kernel @ probe.normal(size=kernel.shape[1])
+        q_new = motion._newton(legs, q + length * direction / np.linalg.norm(direction))
+        if q_new is not None:
+            out.append((q_new - q) / length)
+    return np.linalg.svd(np.array(out), compute_uv=False) if out else np.zeros(0)
 
 
 def local_dof(mechanism, seed: int = 0):
@@ -62,17 +77,11 @@ def local_dof(mechanism, seed: int = 0):
         return 0, 0
     _, matrix, _ = motion._closure(legs, q)
     kernel = motion._null_space(matrix)
-    probe = np.random.default_rng(seed + 104729)
-    steps = []
-    for _ in range(kernel.shape[1] + 4):
-        direction = kernel @ probe.normal(size=kernel.shape[1])
-        q_new = motion._newton(legs, q + STEP * direction / np.linalg.norm(direction))
-        if q_new is not None:
-            steps.append((q_new - q) / STEP)
-    if not steps:
-        return 0, kernel.shape[1]
-    values = np.linalg.svd(np.array(steps), compute_uv=False)
-    return int(np.sum(values > SURVIVES)), kernel.shape[1]
+    longer, shorter = (_steps(legs, q, kernel, length, seed + 104729) for length in STEPS)
+    size = min(longer.size, shorter.size)
+    real = sum(1 for k in range(size) if longer[k] > SURVIVES and
+               KEPT[0] <= shorter[k] / longer[k] <= KEPT[1])
+    return real, kernel.shape[1]
 
 
 def redraw(row, n_legs: int):
