@@ -83,7 +83,10 @@ def format_report(report: dict) -> str:
                                        if inactive else "none") + checked)
     agree = "two poses agree" if info.get("poses_agree") else "POSES DISAGREE: treat with care"
     moved = "" if info.get("moved", True) else ", could not move (rigid)"
-    lines.append(f"full cycle  {info['method']}{moved}; {agree}")
+    # a reading is unclear when a rank gap or the sampled local dimension is not clear-cut
+    unclear = "; UNCLEAR: a rank or the local dimension was not clear-cut, treat with care" \
+        if info.get("clear") is False else ""
+    lines.append(f"full cycle  {info['method']}{moved}; {agree}{unclear}")
     return "\n".join(lines)
 
 

@@ -270,3 +270,15 @@ def test_walk_of_the_shaky_rprr_stays_near_home_and_does_not_rotate():
     assert np.linalg.norm(angles) <= 4 * FARTHEST * 0.35
     rotation = pose_twists(pose)[0][2][0]
     assert np.linalg.norm(rotation - np.eye(3)) < 1e-5
+
+
+def test_an_unclear_full_cycle_is_printed():
+    """The text report says when the full cycle's reading was not clear-cut (the JSON has
+    ``full_cycle.clear``); a clear one says nothing more."""
+    import gapoc
+
+    report = gapoc.analyze("delta").to_dict()
+    assert report["full_cycle"]["clear"] is True
+    assert "UNCLEAR" not in format_report(report)
+    unclear = dict(report, full_cycle=dict(report["full_cycle"], clear=False))
+    assert "UNCLEAR: a rank or the local dimension was not clear-cut" in format_report(unclear)
