@@ -40,6 +40,8 @@ A planar 3-R leg and a P-P leg in its plane: the P-P leg locks the rotation, DOF
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 import geometry
@@ -84,18 +86,22 @@ def local_dof(mechanism, seed: int = 0):
     return real, kernel.shape[1]
 
 
+@lru_cache(maxsize=None)
+def _index(length: int) -> dict:
+    """(word, stated atoms) -> (leg type, assembly) for every leg of ``length`` joints."""
+    out = {}
+    for leg in geometry.leg_types(length, length):
+        for assembly in geometry.assemblies(leg):
+            out.setdefault((leg.word, geometry.stated_atoms(leg, assembly)), (leg, assembly))
+    return out
+
+
 def redraw(row, n_legs: int):
     """The instance an enumeration row was judged on (its leg type, assembly and seed),
     found again from its word and stated atoms; None when no leg type states them."""
-    atoms = frozenset(tuple(a) for a in row["atoms"])
     word = tuple(row["word"])
-    for leg in geometry.leg_types(len(word), len(word)):
-        if leg.word != word:
-            continue
-        for assembly in geometry.assemblies(leg):
-            if geometry.stated_atoms(leg, assembly) == atoms:
-                return geometry.draw_mechanism(leg, assembly, n_legs, row["seed"])
-    return None
+    found = _index(len(word)).get((word, frozenset(tuple(a) for a in row["atoms"])))
+    return None if found is None else geometry.draw_mechanism(*found, n_legs, row["seed"])
 
 
 def real_verdict(row, n_legs: int) -> str:
