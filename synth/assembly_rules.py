@@ -26,10 +26,11 @@ not move.  With two or more points stated (o and o2: every leg's line of
 centres the same) ``T_i`` is left unbounded (R³); so is a leg whose draw
 does not reproduce its exact numbers, or one with an H.  Random draws can
 only make intersections larger than the generic ones, so a draw can keep a
-hopeless option but never drop a good one.  The check mode
-(``prune=False`` of :class:`gapoc.synth.search.AssemblyTask`, the tests,
-``--check-rules``) builds every option and confirms that the dropped ones
-all fail.
+hopeless option but never drop a good one.  ``prune=False`` of
+:class:`gapoc.synth.search.AssemblyTask` builds every option; the tests
+(``tests/test_assembly_rules.py``) build the dropped ones at max-joints 3 and
+find none accepted.  ``--check-rules`` does not rebuild the symmetric
+options the screen drops (it does for mixed assemblies).
 
 Examples
 --------

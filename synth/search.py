@@ -68,7 +68,7 @@ class AssemblyTask(NamedTuple):
 
     ``prune``: drop the options Yang's intersection rules rule out before
     building them (:mod:`gapoc.synth.assembly_rules`); False builds every
-    option of the vocabulary (the check mode).
+    option of the vocabulary (the tests compare the two).
     """
 
     key: str
