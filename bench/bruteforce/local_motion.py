@@ -18,8 +18,9 @@ real DOF counts the values above :data:`SURVIVES` at the longer step that keep t
 pose is a smooth point and the first-order numbers are the real motion's; where it is
 lower they are not.
 
-It is a second reading, used by ``compare.py`` to audit the families the synthesiser has
-no row for; the enumeration itself (and its cache) is unchanged.
+It is a second reading, used by ``compare.py``: a row of the enumeration is valid only when
+its real DOF is its first-order DOF, and a confirmed gapoc row is read the same way.  The
+enumeration itself (and its cache, keyed by its own sources) is unchanged.
 
 Examples
 --------
