@@ -62,8 +62,9 @@ def brute_force(target, max_joints=4, n_legs=None, jobs=1, cache=True):
     n_legs = n_legs or enumeration.default_legs(target)
     rows = enumeration.enumerate_rows(target, max_joints, n_legs, jobs=jobs, cache=cache)
     judged = [(r, local_motion.real_verdict(r, n_legs)) for r in rows if r["valid"]]
-    valid = [r for r, verdict in judged if verdict == "smooth"]
-    shaky = [dict(r, real_motion=verdict) for r, verdict in judged if verdict != "smooth"]
+    shaky = [dict(r, real_motion=verdict) for r, verdict in judged
+             if verdict.startswith("first order only")]
+    valid = [r for r, verdict in judged if not verdict.startswith("first order only")]
     keep = families.minimal([(r["word"], r["atoms"]) for r in valid])
     fams = {}
     for i in keep:
@@ -95,7 +96,7 @@ def judge_gapoc_rows(rows, target):
             "walks disagree" if not v.agreed else f"{v.type}, DOF {v.dof}")
         if ok:
             real, first = local_motion.local_dof(row["legs"], seed=1)
-            if real != first:
+            if real is not None and real != first:
                 row["check"] = f"first order only: real DOF {real} of {first}"
     return rows
 

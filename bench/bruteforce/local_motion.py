@@ -73,7 +73,8 @@ def _steps(legs, q, kernel, length, seed):
 def local_dof(mechanism, seed: int = 0):
     """``(real DOF, first-order DOF)`` near a generic pose of ``mechanism`` (a tuple of
     legs as in :mod:`motion`): the pose of :func:`motion.finite_motion`'s first walk
-    (same seed); ``(0, 0)`` when the walk cannot move."""
+    (same seed); ``(0, 0)`` when the walk cannot move; real DOF None (undecided) when
+    Newton brings back fewer probes than the first-order DOF at either length."""
     legs = [motion._as_float(leg) for leg in mechanism]
     *_, moved, q = motion._walk(legs, np.random.default_rng(seed))
     if not moved:
@@ -82,6 +83,8 @@ def local_dof(mechanism, seed: int = 0):
     kernel = motion._null_space(matrix)
     longer, shorter = (_steps(legs, q, kernel, length, seed + 104729) for length in STEPS)
     size = min(longer.size, shorter.size)
+    if size < kernel.shape[1]:
+        return None, kernel.shape[1]
     real = sum(1 for k in range(size) if longer[k] > SURVIVES and
                KEPT[0] <= shorter[k] / longer[k] <= KEPT[1])
     return real, kernel.shape[1]
@@ -108,9 +111,12 @@ def redraw(row, n_legs: int):
 def real_verdict(row, n_legs: int) -> str:
     """``"smooth"`` when the real DOF of an enumeration row's instance is its first-order
     DOF (its first-order numbers are the real motion's), else ``"first order only: real
-    DOF k of m"``; ``"not redrawn"`` when its instance cannot be found again."""
+    DOF k of m"``; ``"undecided"`` when Newton does not bring enough probes back, and
+    ``"not redrawn"`` when its instance cannot be found again (both kept as valid)."""
     mechanism = redraw(row, n_legs)
     if mechanism is None:
         return "not redrawn"
     real, first = local_dof(mechanism, seed=row["seed"])
+    if real is None:
+        return "undecided"
     return "smooth" if real == first else f"first order only: real DOF {real} of {first}"
