@@ -23,12 +23,7 @@ cure it, and counting alone answers wrongly.
   directions that exist only to first order are pulled back (they fall to
   the level of the projection's accuracy) and curvature gives singular
   values proportional to ``ε``.  ``d`` counts the singular values that
-  keep their size from one scale to the next.  A projection that lands
-  farther than :data:`gapoc.motion.FARTHEST` × ``ε`` from the pose has
-  jumped (Gauss–Newton divided by a vanishing singular value) and is tried
-  again with the rank tolerance cut from its steps, or left out.  A count
-  that is not clear is read once more a sample step along the motion, where
-  the pose is closed to the projection's accuracy; it is taken if clear.
+  keep their size from one scale to the next.
 * Where ``d < m`` the tangent space of ``V`` is computed exactly enough for
   the POC read-out by one step of isosingular deflation (Hauenstein and
   Wampler): a tangent ``t`` must keep the rank of ``J``, so with ``W`` the
@@ -64,12 +59,12 @@ four joints, rank three): the sampled variety has dimension one.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .floating import RANK_TOLERANCE
-from .motion import (FARTHEST, MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
+from .motion import (MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
                      project_onto_closure)
 
 __all__ = ["SCALES", "SINGULAR_SHARE", "LocalDimension", "local_dimension", "jacobian_rank"]
@@ -130,28 +125,12 @@ def jacobian_rank(jacobian: np.ndarray, share: float = RANK_TOLERANCE):
     return rank, s, u, vt
 
 
-def _project(pose, start, point, scale):
-    """The projection of ``point`` (``scale`` from ``start``) onto the variety, or None.
-
-    The closed point nearest ``point`` lies within ``FARTHEST × scale`` of
-    ``start``; a projection that lands farther has jumped (its steps divided
-    by a vanishing singular value) and is tried again with the singular
-    values below the rank tolerance cut from its steps.
-    """
-    for share in (None, RANK_TOLERANCE):
-        flat, residual = project_onto_closure(pose, point) if share is None else \
-            project_onto_closure(pose, point, share=share)
-        if residual < _CLOSED and np.linalg.norm(flat - start) <= FARTHEST * scale:
-            return flat
-    return None
-
-
 def _sample(pose, start, directions, scale):
     """Displacements / scale of the directions projected back onto the variety."""
     rows, closed = [], 0
     for direction in directions:
-        flat = _project(pose, start, start + scale * direction, scale)
-        if flat is not None:
+        flat, residual = project_onto_closure(pose, start + scale * direction)
+        if residual < _CLOSED:
             rows.append((flat - start) / scale)
             closed += 1
     return np.array(rows).reshape(-1, start.size), closed
@@ -234,37 +213,20 @@ def local_dimension(pose: FloatPose, *, scales=SCALES, seed: int = MOTION_SEED,
     """First-order and finite mobility at a closed pose (see the module text).
 
     ``jacobian`` may pass the closure Jacobian at ``pose`` when the caller
-    has it already.  A sampled count that is not clear is read once more at
-    the sample that travelled farthest (a point of the variety a small step
-    along its motion, closed to the projection's accuracy, where the walk's
-    pose may be known to the square root of Newton's tolerance only); that
-    reading is taken if it is clear, the first one kept otherwise.
+    has it already.
     """
-    found, samples = _local_dimension(pose, scales, seed, jacobian)
-    if found.clear or samples is None or not samples.shape[0]:
-        return found
-    farthest = samples[int(np.argmax(np.linalg.norm(samples, axis=1)))]
-    start = np.concatenate(found.pose.angles)
-    again, _ = _local_dimension(_at(pose, start + scales[1] * farthest), scales, seed, None)
-    if not again.clear:
-        return found
-    return replace(again, method=again.method + ", read again a sample step along the motion")
-
-
-def _local_dimension(pose, scales, seed, jacobian):
-    """:func:`local_dimension`'s one reading, and the small-scale samples (None if unsampled)."""
     if jacobian is None:
         jacobian = closure_jacobian(pose)
     start = np.concatenate(pose.angles)
     n = start.size
     if jacobian.size == 0:
-        return LocalDimension(n, n, np.eye(n), "no loop", True, (), pose), None
+        return LocalDimension(n, n, np.eye(n), "no loop", True, (), pose)
     rank, s, u, vt = jacobian_rank(jacobian)
     firm = int(np.sum(s > SINGULAR_SHARE * max(1.0, s[0])))
     if firm == jacobian.shape[0] or n == rank:
         # full row rank with a clear margin: the implicit function theorem
         return LocalDimension(n - rank, n - rank, vt[rank:], "full-rank closure Jacobian",
-                              True, (), pose), None
+                              True, (), pose)
     # refine the pose onto the variety before sampling it
     start, _ = project_onto_closure(pose, start)
     pose = _at(pose, start)
@@ -280,16 +242,15 @@ def _local_dimension(pose, scales, seed, jacobian):
     small, closed = _sample(pose, start, directions, scales[1])
     if closed < first_order + 1 or large.shape[0] < first_order + 1:
         # too few samples could be brought back: nothing certain to report
-        return LocalDimension(first_order, first_order, kernel, "sampled", False, (), pose), small
+        return LocalDimension(first_order, first_order, kernel, "sampled", False, (), pose)
     dimension, shares, clear = _count(large, small)
     if dimension == first_order:
-        return LocalDimension(first_order, dimension, kernel, "sampled", clear, shares,
-                              pose), small
+        return LocalDimension(first_order, dimension, kernel, "sampled", clear, shares, pose)
     refined, tangent, residual = _deflate(pose, start, rank, u, vt)
     if tangent.shape[0] != dimension or residual > _CLOSED:
         # the deflated space disagrees with the count: read the sampled directions
         _, _, sample_vt = np.linalg.svd(small, full_matrices=False)
         return LocalDimension(first_order, dimension, sample_vt[:dimension],
-                              "sampled (tangent from the samples)", False, shares, pose), small
+                              "sampled (tangent from the samples)", False, shares, pose)
     return LocalDimension(first_order, dimension, tangent, "sampled, deflated tangent",
-                          clear, shares, refined), small
+                          clear, shares, refined)
