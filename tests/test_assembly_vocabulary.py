@@ -28,7 +28,10 @@ def _type(structure, seed=1):
 
 
 def test_one_shared_direction_is_not_two_directions():
-    # R-P⊥R⊥P with R1 and R3 ⊥ one d and R1 through o is 1T2R; with d and d2, 1T0R
+    # R-P⊥R⊥P with R1 and R3 ⊥ one d and R1 through o reads 1T2R (DOF 3 at first order at
+    # every pose it reaches; its platform cannot in fact turn: the analyser's known error
+    # on persistent constraint singularities, bench/bruteforce/results.md); with d and d2,
+    # 1T0R.  The two assemblies are told apart either way.
     for seed in (1, 2):
         assert _type("3-{-R-P⊥R⊥P-}[1⊥d, 3⊥d, 1@o]", seed) == ("1T2R", 3)
         assert _type("3-{-R-P⊥R⊥P-}[1⊥d, 3⊥d2, 1@o]", seed) == ("1T0R", 1)
