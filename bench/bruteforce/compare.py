@@ -13,8 +13,8 @@ a separate process) into the cache folder.  It prints:
   by ``local_motion`` too, and one mobile to first order only is listed;
 * families without a gapoc row (a family: a minimal valid row, up to the order of
   commuting joints); the ones where gapoc has only stronger rows are marked;
-  each is read again by ``local_motion`` (the dimension of its real motion near the
-  walk's pose): one mobile to first order only is marked, it is not a family;
+  each with its ``local_motion`` reading (the dimension of its real motion near the
+  walk's pose; a row mobile to first order only is no family);
 * twins: gapoc rows that are one kinematic chain (the same normal form of the geometry
   that holds over the motion);
 * non-minimal gapoc rows: a valid brute-force row of the same chain holds fewer relations;
@@ -64,7 +64,8 @@ def brute_force(target, max_joints=4, n_legs=None, jobs=1, cache=True):
     judged = [(r, local_motion.real_verdict(r, n_legs)) for r in rows if r["valid"]]
     shaky = [dict(r, real_motion=verdict) for r, verdict in judged
              if verdict.startswith("first order only")]
-    valid = [r for r, verdict in judged if not verdict.startswith("first order only")]
+    valid = [dict(r, real_motion=verdict) for r, verdict in judged
+             if not verdict.startswith("first order only")]
     keep = families.minimal([(r["word"], r["atoms"]) for r in valid])
     fams = {}
     for i in keep:
@@ -101,10 +102,10 @@ def judge_gapoc_rows(rows, target):
     return rows
 
 
-def compare(brute, gapoc, n_legs=None):
-    """The comparison as plain lists (see the module's docstring).  With ``n_legs``,
-    every family without a gapoc row is also read by :mod:`local_motion` (``real_motion``:
-    ``smooth``, or mobile to first order only)."""
+def compare(brute, gapoc):
+    """The comparison as plain lists (see the module's docstring).  Every family without
+    a gapoc row carries the reading :func:`brute_force` made of it (``real_motion``:
+    ``smooth`` or ``undecided``; first-order-only rows are no families)."""
     inside = [r for r in gapoc if r["key"] is not None]
     gapoc_keys = {}
     for r in inside:
@@ -118,8 +119,7 @@ def compare(brute, gapoc, n_legs=None):
         stronger = [g["id"] for g in inside if families.weaker_exists(
             g["word"], g["atoms"], [(row["word"], row["atoms"])])]
         missing.append({"family": row["text"], "gapoc_stronger_rows": stronger,
-                        "real_motion": local_motion.real_verdict(row, n_legs) if n_legs
-                        else ""})
+                        "real_motion": row.get("real_motion", "")})
     twins = [[(r["id"], r["structure"]) for r in group]
              for key, group in sorted(gapoc_keys.items()) if len(group) > 1]
     non_minimal = []
@@ -224,7 +224,7 @@ def main(argv=None):
         args.target, args.max_joints, n_legs,
         os.environ.get("BRUTEFORCE_CACHE", "/tmp/gapoc-bruteforce"))
     gapoc = judge_gapoc_rows(gapoc_rows.read_catalogue(folder), args.target)
-    result = compare(brute, gapoc, n_legs)
+    result = compare(brute, gapoc)
     seconds = time.time() - start
     result["seconds"] = seconds
     _print(result, args.target, seconds)
