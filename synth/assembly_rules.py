@@ -2,7 +2,9 @@
 
 The symmetric search (:func:`gapoc.synth.search.evaluate_assemblies`) tries
 every assembly of the vocabulary (:func:`gapoc.synth.assembly.assembly_options`).
-Before any instance is built, every option of a pattern is dropped when a
+The screen is asked about an option just before its instance would be built
+(an option that an accepted weaker one leaves out is never drawn for), and
+every option of a pattern is dropped when a
 dimension bound rules it out whatever the assembly (``n`` subspaces of
 dimension ``k`` of R^m meet in at least ``n k − m (n − 1)`` dimensions: the
 legs' motions in G^6 against ``a + b``, their independent translations in

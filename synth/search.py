@@ -227,17 +227,18 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     key, a, b, n, allow_idle, expected, prune = task
     pattern = parse_key(key)
     options = ordered_options(pattern, a)
+    allows = None
     if prune:
         from .assembly_rules import AssemblyScreen
 
-        screen = AssemblyScreen(pattern, expected, n, a, b, seed=key)
-        options = [o for o in options if screen.allows(o)]
+        allows = AssemblyScreen(pattern, expected, n, a, b, seed=key).allows
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
                                                      _seed(key, option, salt), expected=expected)
 
-    accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle)
+    accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle,
+                                              allows)
     return key, accepted, evaluated
 
 
@@ -272,11 +273,14 @@ def _memo(build):
     return memoised
 
 
-def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
+def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
     """The options (weakest first) whose instances give the target, minimal by geometry.
 
     An option label-stronger than an accepted one (``weaker(done, option)``)
     is not built: every instance of it is an instance of the weaker one.
+    ``allows`` (the intersection rules' screen, or None) is asked only about
+    the options left after that test, so an option no weaker row rules out
+    is never screened; an option it refuses is not built.
     Every other option is compared on the relations that hold in its first
     instance (:mod:`gapoc.synth.minimality`): it is skipped when an accepted
     option's geometry is weaker or the same (one geometry, one row), and on
@@ -295,7 +299,8 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle):
         return kept + [(option, shape)]
 
     for option in options:
-        if any(weaker(done, option) for done, _ in accepted):
+        if any(weaker(done, option) for done, _ in accepted) or \
+                (allows is not None and not allows(option)):
             continue
         builder = _memo(build(option))
         first = builder(0)

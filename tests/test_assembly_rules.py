@@ -17,7 +17,8 @@ from gapoc.synth.assembly_rules import AssemblyScreen, dropped_but_accepted
 from gapoc.synth.branches import branch_record
 from gapoc.synth.library import build_library
 from gapoc.synth.patterns import parse_key
-from gapoc.synth.search import AssemblyTask, branch_candidates, evaluate_assemblies
+from gapoc.synth.search import (AssemblyTask, branch_candidates, evaluate_assemblies,
+                                ordered_options)
 from gapoc.synth.targets import default_branch_count, parse_target
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -76,3 +77,23 @@ def test_legs_with_every_translation_make_no_2t1r():
     assert screen.hopeless
     assert not any(screen.allows(o) for o in assembly_options(parse_key(key)))
     assert not AssemblyScreen(parse_key(key), numbers, 3, 3, 1, seed=key).hopeless
+
+
+
+@pytest.mark.parametrize("key", ["R.R.R.P|0.0.0.0|||", "R.R.P.P|0.0.1.2|||"])
+def test_the_screen_is_asked_only_about_options_the_search_would_build(key, monkeypatch):
+    # 3T0R: the general assembly of the leg is accepted first, and the stronger options
+    # (its R axes ∥ or ⊥ d) are left out by their labels before the screen draws for them
+    from gapoc.synth import assembly_rules
+    from gapoc.synth.assembly import is_weaker
+
+    asked = []
+    real = assembly_rules.AssemblyScreen.allows
+    monkeypatch.setattr(assembly_rules.AssemblyScreen, "allows",
+                        lambda self, option: asked.append(option) or real(self, option))
+    task = AssemblyTask(key, 3, 0, 3, False, branch_record(key).numbers, True)
+    _, accepted, _ = evaluate_assemblies(task)
+    assert accepted == evaluate_assemblies(task._replace(prune=False))[1]
+    assert len(ordered_options(parse_key(key), 3)) > len(asked) > 0
+    assert not any(is_weaker(done, option) for option in asked for done in accepted
+                   if done != option)
