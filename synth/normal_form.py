@@ -39,7 +39,12 @@ writing: orbit for the swaps, isomorphism for the legs.
   extra relations (a proper superset of the leg atoms on a common writing)
   and an assembly at least as strong (a superset of the assembly atoms) is
   listed in the ``special_cases`` column of each of its weakest such rows
-  (its families) and is no row of its own.
+  (its families) and is no row of its own;
+* both again on the **geometry** of the verified instances
+  (:mod:`gapoc.synth.geometry_families`): rows of one joint word whose
+  instances have the same relations are twins, and a row whose instance has
+  every relation of another's and more (relations the assembly forces
+  included: ``[1∥d, 3∥d2]`` where the target makes d2 ∥ d) is a special case.
 
 A mixed row stands for its multiset of leg classes (its ``leg_classes``
 column: any member of a class can replace its leg), so mixed rows are
@@ -75,8 +80,10 @@ from networkx.algorithms.isomorphism import (categorical_multiedge_match,
                                              categorical_node_match)
 
 from gapoc.axis_pattern import PRISMATIC
+from gapoc.mechanism import Mechanism
 
 from .assembly import AssemblyChoice, centre_groups, rotation_classes
+from .geometry_families import geometry_relations
 from .naming import known_name
 from .ranking import joints_per_leg, score
 
@@ -412,9 +419,28 @@ def collapse_rows(pairs):
             best[0]["variants"] = SEPARATOR.join(str(e[0]["structure"]) for e in group[1:])
         kept.append(best)
         members[id(best[0])] = [e[0] for e in group]
+    # the same again on the geometry of the verified instances (relations the assembly
+    # forces included): rows of one geometry are one chain, a stronger one a special case
+    geometric = [e for e in kept if not _is_mixed(e[0]) and isinstance(e[1], Mechanism)]
+    same_shape, weaker_shapes = geometry_relations(geometric, _order)
+    merged = {id(e[0]) for group in same_shape.values() for e in group}
+    for best in geometric:
+        twins = same_shape.get(id(best[0]), [])
+        if twins:
+            twin_groups += not best[0]["variants"]     # not a group of writings already
+            twin_rows += len(twins)
+        for twin in twins:
+            texts = [best[0]["variants"], str(twin[0]["structure"]), twin[0]["variants"]]
+            best[0]["variants"] = SEPARATOR.join(t for t in texts if t)
+            members[id(best[0])].extend(members.pop(id(twin[0])))
+    kept = [e for e in kept if id(e[0]) not in merged]
     # symmetric rows through an index by normal word; a family and its mixed special case
     # have the same legs' joints (swaps keep them): compare only rows of one such signature
     families = _symmetric_families([e for e in kept if not _is_mixed(e[0])])
+    for key, found in weaker_shapes.items():
+        if key in families:
+            seen = {id(f[0]) for f in families[key]}
+            families[key] += [f for f in found if id(f[0]) not in seen]
     mixed_rows = [e for e in kept if _is_mixed(e[0])]
     signature = {id(entry[0]): (len(entry[2]), tuple(_joint_counts(entry[2])))
                  for entry in mixed_rows}

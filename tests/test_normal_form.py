@@ -230,3 +230,37 @@ def test_a_mixed_row_is_compared_with_mixed_rows_only():
     pairs, counts = collapse_rows([(symmetric, None), (mixed, None), (swapped, None)])
     assert [r for r, _ in pairs] == [symmetric, mixed]
     assert mixed["variants"] == "B" and counts["twin_rows"] == 1
+
+
+def _built(key, directions, text, seed=1):
+    from gapoc.notation import build_mechanism
+
+    return _row(key, AssemblyChoice(tuple(directions), ()), structure=text), \
+        build_mechanism(text, seed=seed)
+
+
+def test_a_relation_the_assembly_forces_makes_a_special_case_by_geometry():
+    # the labels of the second state no R4 ∥ R2, yet its instance has it (4∥d2 and R2 ∥ d
+    # with P ⊥ both leave d2 ∥ d): the geometry is the first's and P ⊥ R1 more
+    family = _built("R.R.P.R|0.1.2.1|1-2||", [(1, "parallel")], "3-{-R-R⊥P⊥R-; 4∥2}[2∥d]")
+    special = _built("R.R.P.R|0.1.2.3|0-2,1-2,2-3||", [(1, "parallel"), (3, "parallel")],
+                     "3-{-R-R⊥P⊥R-; 3⊥1}[2∥d, 4∥d2]")
+    assert not is_special_case(mechanism_legs(family[0]["_patterns"], family[0]["_assembly"]),
+                               mechanism_legs(special[0]["_patterns"], special[0]["_assembly"]))
+    pairs, counts = collapse_rows([family, special])
+    assert [r for r, _ in pairs] == [family[0]] and counts["special_cases"] == 1
+    assert family[0]["special_cases"] == "3-{-R-R⊥P⊥R-; 3⊥1}[2∥d, 4∥d2]"
+
+
+def test_two_label_sets_of_one_geometry_are_one_row():
+    first = _built("Pa.P.R.R|0.1.2.1|0-1|2-3|", [(0, "parallel"), (1, "normal")],
+                   "3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]", seed=1)
+    second = _built("Pa.P.R.R|0.1.2.1|0-1|2-3|", [(0, "normal"), (1, "parallel")],
+                    "3-{-Pa⊥P∥U-}[1⊥d, 2∥d2]", seed=2)
+    assert mechanism_key(mechanism_legs(first[0]["_patterns"], first[0]["_assembly"])) != \
+        mechanism_key(mechanism_legs(second[0]["_patterns"], second[0]["_assembly"]))
+    pairs, counts = collapse_rows([second, first])
+    assert len(pairs) == 1 and counts["twin_groups"] == counts["twin_rows"] == 1
+    kept = pairs[0][0]
+    assert {kept["structure"], kept["variants"]} == {"3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]",
+                                                     "3-{-Pa⊥P∥U-}[1⊥d, 2∥d2]"}
