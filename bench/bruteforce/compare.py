@@ -63,9 +63,9 @@ def brute_force(target, max_joints=4, n_legs=None, jobs=1, cache=True):
     rows = enumeration.enumerate_rows(target, max_joints, n_legs, jobs=jobs, cache=cache)
     judged = [(r, local_motion.real_verdict(r, n_legs)) for r in rows if r["valid"]]
     shaky = [dict(r, real_motion=verdict) for r, verdict in judged
-             if verdict.startswith("first order only")]
+             if local_motion.is_first_order_only(verdict)]
     valid = [dict(r, real_motion=verdict) for r, verdict in judged
-             if not verdict.startswith("first order only")]
+             if not local_motion.is_first_order_only(verdict)]
     keep = families.minimal([(r["word"], r["atoms"]) for r in valid])
     fams = {}
     for i in keep:
@@ -98,7 +98,7 @@ def judge_gapoc_rows(rows, target):
         if ok:
             real, first = local_motion.local_dof(row["legs"], seed=1)
             if real is not None and real != first:
-                row["check"] = f"first order only: real DOF {real} of {first}"
+                row["check"] = f"{local_motion.FIRST_ORDER_ONLY}: real DOF {real} of {first}"
     return rows
 
 
@@ -145,10 +145,8 @@ def compare(brute, gapoc):
             "gapoc_inside_vocabulary": len(inside),
             "gapoc_confirmed": sum(r["check"] == "confirmed" for r in inside),
             "gapoc_first_order_only": [(r["id"], r["structure"], r["check"]) for r in inside
-                                       if r["check"].startswith("first order only")],
+                                       if local_motion.is_first_order_only(r["check"])],
             "families_missing": len(missing),
-            "families_missing_first_order_only": sum(
-                m["real_motion"].startswith("first order only") for m in missing),
             "twin_groups": len(twins),
             "twin_rows": sum(len(t) - 1 for t in twins), "gapoc_non_minimal": len(non_minimal),
             "gapoc_not_brute_valid": len(unmatched),
@@ -182,9 +180,8 @@ def _print(result, target, seconds):
           f"{len(c['gapoc_first_order_only'])} mobile to first order only")
     for i, structure, check in c["gapoc_first_order_only"]:
         print(f"  {i} {structure}   [{check}]")
-    print(f"families without a gapoc row: {c['families_missing']}, "
-          f"{c['families_missing_first_order_only']} of them mobile to first order only "
-          "(their real motion has fewer freedoms: not families)")
+    print(f"families without a gapoc row: {c['families_missing']} (rows mobile to first "
+          "order only are no families)")
     for m in result["missing"]:
         extra = f"   (gapoc has only stronger rows: {', '.join(m['gapoc_stronger_rows'][:4])})" \
             if m["gapoc_stronger_rows"] else ""

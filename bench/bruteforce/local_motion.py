@@ -119,4 +119,17 @@ def real_verdict(row, n_legs: int) -> str:
     real, first = local_dof(mechanism, seed=row["seed"])
     if real is None:
         return "undecided"
-    return "smooth" if real == first else f"first order only: real DOF {real} of {first}"
+    return "smooth" if real == first else f"{FIRST_ORDER_ONLY}: real DOF {real} of {first}"
+
+
+#: how :func:`real_verdict` (and ``compare.py`` of a gapoc row) begins a first-order-only reading
+FIRST_ORDER_ONLY = "first order only"
+
+
+def is_first_order_only(verdict: str) -> bool:
+    """Whether a verdict of :func:`real_verdict` says the motion is first order only.
+
+    >>> is_first_order_only("first order only: real DOF 1 of 3"), is_first_order_only("smooth")
+    (True, False)
+    """
+    return verdict.startswith(FIRST_ORDER_ONLY)
