@@ -23,7 +23,10 @@ cure it, and counting alone answers wrongly.
   directions that exist only to first order are pulled back (they fall to
   the level of the projection's accuracy) and curvature gives singular
   values proportional to ``ε``.  ``d`` counts the singular values that
-  keep their size from one scale to the next.
+  keep their size from one scale to the next.  A projection that lands
+  farther than :data:`gapoc.motion.FARTHEST` × ``ε`` from the pose has
+  jumped (Gauss–Newton divided by a vanishing singular value) and is tried
+  again with the rank tolerance cut from its steps, or left out.
 * Where ``d < m`` the tangent space of ``V`` is computed exactly enough for
   the POC read-out by one step of isosingular deflation (Hauenstein and
   Wampler): a tangent ``t`` must keep the rank of ``J``, so with ``W`` the
@@ -64,7 +67,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .floating import RANK_TOLERANCE
-from .motion import (MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
+from .motion import (FARTHEST, MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
                      project_onto_closure)
 
 __all__ = ["SCALES", "SINGULAR_SHARE", "LocalDimension", "local_dimension", "jacobian_rank"]
@@ -125,12 +128,28 @@ def jacobian_rank(jacobian: np.ndarray, share: float = RANK_TOLERANCE):
     return rank, s, u, vt
 
 
+def _project(pose, start, point, scale):
+    """The projection of ``point`` (``scale`` from ``start``) onto the variety, or None.
+
+    The closed point nearest ``point`` lies within ``FARTHEST × scale`` of
+    ``start``; a projection that lands farther has jumped (its steps divided
+    by a vanishing singular value) and is tried again with the singular
+    values below the rank tolerance cut from its steps.
+    """
+    for share in (None, RANK_TOLERANCE):
+        flat, residual = project_onto_closure(pose, point) if share is None else \
+            project_onto_closure(pose, point, share=share)
+        if residual < _CLOSED and np.linalg.norm(flat - start) <= FARTHEST * scale:
+            return flat
+    return None
+
+
 def _sample(pose, start, directions, scale):
     """Displacements / scale of the directions projected back onto the variety."""
     rows, closed = [], 0
     for direction in directions:
-        flat, residual = project_onto_closure(pose, start + scale * direction)
-        if residual < _CLOSED:
+        flat = _project(pose, start, start + scale * direction, scale)
+        if flat is not None:
             rows.append((flat - start) / scale)
             closed += 1
     return np.array(rows).reshape(-1, start.size), closed

@@ -53,6 +53,7 @@ __all__ = [
     "project_onto_closure",
     "move_parallel",
     "MOTION_SEED",
+    "FARTHEST",
 ]
 
 #: the seed of every random motion: the same input gives the same answer
@@ -63,6 +64,12 @@ _NEWTON_ITERATIONS = 60
 #: singular values of the closure Jacobian below this share are cut from the
 #: Gauss–Newton steps of :func:`project_onto_closure`
 _STEP_SHARE = 1e-10
+#: a walk's step of length h starts on the closed set, so the closed pose nearest
+#: the stepped point lies within h of it and within 2h of the start (triangle
+#: inequality): a Newton correction that travels farther has jumped away
+#: (along a direction its steps divided by a vanishing singular value), not
+#: followed the motion, and is not taken
+FARTHEST = 2.0
 
 
 # --------------------------------------------------------------------------
@@ -315,8 +322,16 @@ def _with_angles(pose, flat):
     return replace(pose, angles=tuple(split))
 
 
-def close_loops(pose: FloatPose) -> FloatPose:
-    """Newton correction (minimum-norm least-squares steps) onto closed loops."""
+def close_loops(pose: FloatPose, share=None) -> FloatPose:
+    """Newton correction (minimum-norm least-squares steps) onto closed loops.
+
+    ``share``: singular values of the closure Jacobian below this share of
+    the largest are not stepped along (``None``: only those at rounding
+    level, numpy's default).  Where the Jacobian loses rank on the closed set
+    (a constraint singularity) Newton converges only linearly and the
+    default steps divide by vanishing singular values; :func:`move_parallel`
+    then retries with the rank tolerance.
+    """
     flat = np.concatenate(pose.angles)
     for _ in range(_NEWTON_ITERATIONS):
         current = _with_angles(pose, flat)
@@ -324,7 +339,7 @@ def close_loops(pose: FloatPose) -> FloatPose:
         residual = _residual_from(states)
         if np.linalg.norm(residual) < _NEWTON_TOLERANCE:
             return current
-        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=None)
+        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=share)
         flat = flat + step
         if not np.all(np.isfinite(flat)):
             break
@@ -332,7 +347,7 @@ def close_loops(pose: FloatPose) -> FloatPose:
 
 
 def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
-                         iterations: int = 100):
+                         iterations: int = 100, share: float = _STEP_SHARE):
     """Gauss–Newton (minimum-norm steps) from the joint values ``flat`` onto closed loops.
 
     Unlike :func:`close_loops` it never raises: it stops when the residual
@@ -354,7 +369,7 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
         best = min(best, norm)
         # directions with singular values below this share are not stepped along:
         # near a rank drop they would send the step far off
-        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=_STEP_SHARE)
+        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=share)
         flat = flat + step
     current = _residual_from(_states(_with_angles(pose, flat)))
     return flat, float(np.linalg.norm(current))
@@ -368,13 +383,33 @@ def _null_space(matrix):
     return vt[rank:]
 
 
+def _follow(pose, start, size, direction):
+    """The closed pose a walk's step of ``size`` along ``direction`` reaches, or None.
+
+    Newton's correction must stay within :data:`FARTHEST` × ``size`` of the
+    start; if the plain correction fails or jumps farther, it is tried again
+    with the singular values below the rank tolerance cut from its steps.
+    """
+    for share in (None, RANK_TOLERANCE):
+        try:
+            candidate = close_loops(_with_angles(pose, start + size * direction), share)
+        except MotionError:
+            continue
+        if np.linalg.norm(np.concatenate(candidate.angles) - start) <= FARTHEST * size:
+            return candidate
+    return None
+
+
 def move_parallel(pose: FloatPose, steps: int = 4, step_size: float = 0.35,
                   seed: int = MOTION_SEED):
     """Walk a closed parallel mechanism along random directions of its motion.
 
     Returns ``(pose, moved)``: ``moved`` is False when no direction of the
     instantaneous motion could be followed by finite motion (a rigid
-    structure, or one mobile only to first order).
+    structure, or one mobile only to first order).  A step is followed when
+    its closed pose lies at least a tenth of the step and at most
+    :data:`FARTHEST` steps from the start; otherwise a new direction is
+    drawn and the step halved.
     """
     rng = np.random.default_rng(seed)
     moved = False
@@ -388,9 +423,8 @@ def move_parallel(pose: FloatPose, steps: int = 4, step_size: float = 0.35,
         for _attempt in range(6):
             direction = rng.standard_normal(tangent.shape[0]) @ tangent
             direction /= np.linalg.norm(direction)
-            try:
-                candidate = close_loops(_with_angles(pose, start + size * direction))
-            except MotionError:
+            candidate = _follow(pose, start, size, direction)
+            if candidate is None:
                 size /= 2
                 continue
             travelled = np.linalg.norm(np.concatenate(candidate.angles) - start)

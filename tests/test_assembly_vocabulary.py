@@ -28,12 +28,19 @@ def _type(structure, seed=1):
 
 
 def test_one_shared_direction_is_not_two_directions():
-    # R-P⊥R⊥P with R1 and R3 ⊥ one d and R1 through o reads 1T2R (DOF 3 at first order at
-    # every pose it reaches; its platform cannot in fact turn: the analyser's known error
-    # on persistent constraint singularities, bench/bruteforce/results.md); with d and d2,
-    # 1T0R.  The two assemblies are told apart either way.
+    # R-P⊥R⊥P with R1 and R3 ⊥ one d and R1 through o is 1T2R to first order at every
+    # pose (DOF 3), but shaky: each leg's orientations {Rot(r1)Rot(r3)} are tangent at
+    # the identity to the rotations ⊥ d with different second-order terms, so the
+    # platform does not turn (200 projected steps of 0.02 turn it by < 2e-5°): 1T0R,
+    # DOF 1, constraint singular (bench/bruteforce/results.md).  With d and d2 it is
+    # 1T0R, DOF 1 at first order too.
     for seed in (1, 2):
-        assert _type("3-{-R-P⊥R⊥P-}[1⊥d, 3⊥d, 1@o]", seed) == ("1T2R", 3)
+        shared = analyze(build_mechanism("3-{-R-P⊥R⊥P-}[1⊥d, 3⊥d, 1@o]", seed=seed),
+                         at_configuration=False)
+        assert (shared["platform"]["type"], shared["dof"]) == ("1T0R", 1)
+        assert shared["full_cycle"]["first_order_dof"] == 3
+        assert shared["full_cycle"]["constraint_singular"] is True
+        assert shared["full_cycle"]["clear"] is True
         assert _type("3-{-R-P⊥R⊥P-}[1⊥d, 3⊥d2, 1@o]", seed) == ("1T0R", 1)
 
 
