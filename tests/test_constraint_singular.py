@@ -19,19 +19,30 @@ that says where the two differ.
   translational 3T0R mode and a rotational 0T3R mode; the report names both.
 * **Constraint singular along the whole motion** (the parroblib designs of
   ``test_parroblib.py``): first-order 3T2R/5 at every pose, finite 3T0R/3.
+* **A shaky 3-RPRR** (``data/constraint_singular/shaky-rprr.json`` and random
+  draws of its kind): R1 ⊥ d through one common point, P ∥ d, R3 ∥ R4 =
+  R1 × d.  Each leg's orientations ``{R : (R e)·r1 = 0}`` (``e = r1 × d``)
+  are tangent at the identity to the rotations ⊥ d, but their second-order
+  terms differ: first order 1T2R/3 at every pose of the motion, finite
+  1T0R/1 (the P slide the platform along d).  At that persistent
+  singularity plain Newton jumps far along the slide; the walk and the
+  local dimension's samples must not take such jumps.
 """
 
 from __future__ import annotations
 
 import math
+import random
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from gapoc.analysis import analyze, report_problems
-from gapoc.mechanism import Branch, Joint, Mechanism
-from gapoc.mechanism_file import parse_mechanism
+from gapoc.mechanism import Branch, Joint, Mechanism, branch_pairs
+from gapoc.mechanism_file import load_mechanism, parse_mechanism
+from gapoc.motion import FARTHEST, float_pose, move_parallel, pose_twists
 from gapoc.report import format_report
 
 
@@ -209,3 +220,78 @@ def test_an_unclear_full_cycle_is_printed():
     assert "UNCLEAR" not in format_report(report)
     unclear = dict(report, full_cycle=dict(report["full_cycle"], clear=False))
     assert "UNCLEAR: a rank or the local dimension was not clear-cut" in format_report(unclear)
+
+
+SHAKY_RPRR = Path(__file__).resolve().parent / "data" / "constraint_singular" / "shaky-rprr.json"
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def shaky_rprr(seed):
+    """A random exact 3-RPRR of the file's kind: R1 ⊥ d through o, P ∥ d, R3 ∥ R4 = R1 × d."""
+    rng = random.Random(seed)
+
+    def draw():
+        return [rng.randint(-30, 30) for _ in range(3)]
+
+    d, o = draw(), draw()
+    legs = []
+    for _ in range(3):
+        r1 = _cross(d, draw())
+        r3 = _cross(r1, d)
+        legs.append({"joints": [
+            {"type": "R", "axis": list(r1), "point": o}, {"type": "P", "axis": d},
+            {"type": "R", "axis": list(r3), "point": draw()},
+            {"type": "R", "axis": list(r3), "point": draw()}]})
+    return parse_mechanism({"format": "gapoc.mechanism/1", "name": f"shaky 3-RPRR {seed}",
+                            "branches": legs})
+
+
+def _assert_translates_along_the_slide(report):
+    assert report["at_configuration"]["dof"] == 3
+    assert report["at_configuration"]["platform"]["type"] == "1T2R"
+    assert report["full_cycle"]["first_order_dof"] == 3
+    assert report["full_cycle"]["constraint_singular"] is True
+    assert report["dof"] == 1 and report["platform"]["type"] == "1T0R"
+    assert report["platform"]["dim"] == 1
+    assert report["full_cycle"]["local_dimension"]["clear"] is True
+    assert report_problems(report) == []
+
+
+def test_shaky_rprr_file_translates_along_its_slides_only():
+    _assert_translates_along_the_slide(analyze(load_mechanism(SHAKY_RPRR)))
+
+
+def test_shaky_rprr_draw_translates_along_its_slides_only():
+    _assert_translates_along_the_slide(analyze(shaky_rprr(3)))
+
+
+@pytest.mark.parametrize("seed", [1, 8])
+def test_shaky_rprr_draws_left_unclear_are_said_to_be(seed):
+    """Known limit: at these draws' walk poses the projection onto the variety stalls
+    (residual 1e-13 to 1e-12, two singular values of the Jacobian near 1e-8, where
+    they vanish on the variety), the first-order count reads 1 and the samples 2.
+    The answer is not the true 1T0R/1, but neither the first-order 1T2R/3 nor a
+    rigid 0T0R/0 (before the walk's bound, seed 1 did not move at all): the report
+    must say it is not clear-cut."""
+    report = analyze(shaky_rprr(seed))
+    assert report["full_cycle"]["moved"] is True
+    assert report["full_cycle"]["clear"] is False
+    assert (report["platform"]["type"], report["dof"]) != ("1T2R", 3)
+    assert report_problems(report) == []
+
+
+def test_walk_of_the_shaky_rprr_stays_near_home_and_does_not_rotate():
+    """Each step's Newton correction lands within FARTHEST steps of its start."""
+    mechanism = load_mechanism(SHAKY_RPRR)
+    pairs = [branch_pairs(b) for b in mechanism.branches]
+    reference = (Fraction(1, 3), Fraction(2, 7), Fraction(-1, 5))
+    home = float_pose(pairs, reference, 40.0)
+    pose, moved = move_parallel(home, steps=4, step_size=0.35)
+    assert moved
+    angles = np.concatenate(pose.angles)
+    assert np.linalg.norm(angles) <= 4 * FARTHEST * 0.35
+    rotation = pose_twists(pose)[0][2][0]
+    assert np.linalg.norm(rotation - np.eye(3)) < 1e-5
