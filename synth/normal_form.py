@@ -397,7 +397,8 @@ def collapse_rows(pairs):
     ``pairs`` are ``(row, mechanism)`` as the search makes them (rows with
     ``_patterns`` and ``_assembly``); rejected rows pass through.  Returns
     ``(pairs, counts)``: the kept pairs in the given order, each row with
-    ``variants`` and ``special_cases`` filled in, and the counts
+    ``variants`` and ``special_cases`` filled in (and a symmetric row's
+    ``known_mechanism``: the catalogue name of any of its writings), and the counts
     ``rows_before_normal_form``, ``twin_groups``, ``twin_rows`` (rows that
     became a variant) and ``special_cases`` (rows listed under a family).
     """
@@ -465,6 +466,8 @@ def collapse_rows(pairs):
             listed.setdefault(id(family[0]), []).append(entry)
     for row, _, _ in kept:
         row["special_cases"] = SEPARATOR.join(listed.get(id(row), []))
+        if not _is_mixed(row):          # a twin by geometry may be the named writing
+            row["known_mechanism"] = _known_name(members[id(row)])
     survivors = {id(entry[0]) for entry in kept} - specials
     out = [(row, mechanism) for row, mechanism in pairs
            if id(row) in survivors or id(row) in passing]

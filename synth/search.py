@@ -544,7 +544,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
         patterns, assembly = row.pop("_patterns"), row.pop("_assembly")
         # the catalogue's named mechanisms are symmetric: a mixed row is none of them
         row["known_mechanism"] = "" if isinstance(row["_key"], tuple) else \
-            known_name(patterns, assembly, row["type"])
+            row.get("known_mechanism") or known_name(patterns, assembly, row["type"])
         row["leg_classes"] = leg_classes.get(row["_key"], "")
         row.pop("_freedom")
         row.pop("_twists")

@@ -264,3 +264,18 @@ def test_two_label_sets_of_one_geometry_are_one_row():
     kept = pairs[0][0]
     assert {kept["structure"], kept["variants"]} == {"3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]",
                                                      "3-{-Pa⊥P∥U-}[1⊥d, 2∥d2]"}
+
+
+def test_a_twin_by_geometry_keeps_the_catalogue_name_of_its_writings():
+    from gapoc.notation import build_mechanism
+    from gapoc.synth.naming import known_name
+
+    mechanism = build_mechanism("3-{-P-R∥R∥R-}", seed=1)       # one instance for both rows
+    general = AssemblyChoice(((0, "general"), (1, "general")), ())
+    named = _row("P.R.R.R|0.1.1.1|||", general, structure="named", over_constraints=2)
+    other = _row("P.R.R.R|0.1.1.1|0-1||", general, structure="other", over_constraints=0)
+    assert known_name(named["_patterns"], general, "3T0R") == "3-PRRR"
+    assert known_name(other["_patterns"], general, "3T0R") == ""
+    pairs, counts = collapse_rows([(named, mechanism), (other, mechanism)])
+    assert [r for r, _ in pairs] == [other] and other["variants"] == "named"
+    assert other["known_mechanism"] == "3-PRRR"
