@@ -279,3 +279,25 @@ def test_a_twin_by_geometry_keeps_the_catalogue_name_of_its_writings():
     pairs, counts = collapse_rows([(named, mechanism), (other, mechanism)])
     assert [r for r, _ in pairs] == [other] and other["variants"] == "named"
     assert other["known_mechanism"] == "3-PRRR"
+
+
+@pytest.mark.parametrize("target", ["2T1R", "1T0R"])
+def test_no_two_rows_of_a_synthesis_are_comparable_on_their_geometry(target, synthesis):
+    """The rows left are pairwise incomparable on their instances' relations: no twin and
+    no special case by geometry stands as a row of its own."""
+    from itertools import combinations
+
+    from gapoc.synth.geometry_families import geometry, joint_word, relate
+
+    result = synthesis(target, max_joints=3)
+    by_word = {}
+    for row in result.rows:
+        mechanism = result.mechanisms[row["id"]]
+        by_word.setdefault(joint_word(mechanism), []).append((row["structure"],
+                                                              geometry(mechanism)))
+    compared = 0
+    for group in by_word.values():
+        for (a, ga), (b, gb) in combinations(group, 2):
+            assert relate(ga, gb) is None, (a, b, relate(ga, gb))
+            compared += 1
+    assert compared > 0, by_word.keys()
