@@ -279,8 +279,9 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
     An option label-stronger than an accepted one (``weaker(done, option)``)
     is not built: every instance of it is an instance of the weaker one.
     ``allows`` (the intersection rules' screen, or None) is asked only about
-    the options left after that test, so an option no weaker row rules out
-    is never screened; an option it refuses is not built.
+    the options left after that test, so an option that an accepted weaker
+    one already leaves out is never screened; an option it refuses is not
+    built.
     Every other option is compared on the relations that hold in its first
     instance (:mod:`gapoc.synth.minimality`): it is skipped when an accepted
     option's geometry is weaker or the same (one geometry, one row), and on
