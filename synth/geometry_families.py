@@ -29,9 +29,7 @@ True
 
 from __future__ import annotations
 
-from gapoc.genericity import implies
-
-from .minimality import geometry
+from .minimality import geometry, relate
 
 __all__ = ["joint_word", "relate", "geometry_relations", "geometry"]
 
@@ -39,23 +37,6 @@ __all__ = ["joint_word", "relate", "geometry_relations", "geometry"]
 def joint_word(mechanism) -> tuple:
     """The joint types of every leg, in order: rows with one word name the same axes."""
     return tuple(tuple(joint.type for joint in branch.joints) for branch in mechanism.branches)
-
-
-def _within(a: frozenset, b: frozenset) -> bool:
-    """Every relation of ``a`` holds where ``b``'s do (set difference first: fast)."""
-    return all(implies(b, r) for r in a - b)
-
-
-def relate(a: frozenset, b: frozenset):
-    """``"same"``, ``"weaker"`` (``a`` is more general than ``b``), ``"stronger"`` or None."""
-    below, above = _within(a, b), _within(b, a)
-    if below and above:
-        return "same"
-    if below:
-        return "weaker"
-    if above:
-        return "stronger"
-    return None
 
 
 def geometry_relations(entries, order):

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from gapoc.genericity import implies, relations_holding
 
-__all__ = ["geometry", "is_weaker_geometry", "same_geometry", "implies"]
+__all__ = ["geometry", "is_weaker_geometry", "same_geometry", "relate", "implies"]
 
 
 def geometry(mechanism) -> frozenset:
@@ -35,7 +35,8 @@ def geometry(mechanism) -> frozenset:
 
 
 def _within(a: frozenset, b: frozenset) -> bool:
-    return all(implies(b, r) for r in a)
+    """Every relation of ``a`` holds where ``b``'s do (those in ``b`` itself need no test)."""
+    return all(implies(b, r) for r in a - b)
 
 
 def is_weaker_geometry(a: frozenset, b: frozenset) -> bool:
@@ -46,3 +47,16 @@ def is_weaker_geometry(a: frozenset, b: frozenset) -> bool:
 def same_geometry(a: frozenset, b: frozenset) -> bool:
     """Whether the two instances have the same relations (up to what each implies)."""
     return _within(a, b) and _within(b, a)
+
+
+def relate(a: frozenset, b: frozenset):
+    """``"same"``, ``"weaker"`` (``a`` is more general than ``b``), ``"stronger"`` or None:
+    :func:`same_geometry` and :func:`is_weaker_geometry` both ways, each inclusion tested once."""
+    below, above = _within(a, b), _within(b, a)
+    if below and above:
+        return "same"
+    if below:
+        return "weaker"
+    if above:
+        return "stronger"
+    return None

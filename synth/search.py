@@ -543,9 +543,12 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     name = target_name(a, b)
     for row, mechanism in pairs:
         patterns, assembly = row.pop("_patterns"), row.pop("_assembly")
-        # the catalogue's named mechanisms are symmetric: a mixed row is none of them
-        row["known_mechanism"] = "" if isinstance(row["_key"], tuple) else \
-            row.get("known_mechanism") or known_name(patterns, assembly, row["type"])
+        # the catalogue's named mechanisms are symmetric: a mixed row is none of them;
+        # the normal form has named every kept symmetric row by the writings of its chain
+        if isinstance(row["_key"], tuple):
+            row["known_mechanism"] = ""
+        elif "known_mechanism" not in row:
+            row["known_mechanism"] = known_name(patterns, assembly, row["type"])
         row["leg_classes"] = leg_classes.get(row["_key"], "")
         row.pop("_freedom")
         row.pop("_twists")
