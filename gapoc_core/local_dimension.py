@@ -18,7 +18,9 @@ cure it, and counting alone answers wrongly.
   Peterson, Sommese): ``m + 2`` random directions of the first-order
   motion, each taken to a small distance ``ε`` and projected back onto
   ``V`` by Gauss–Newton (:func:`gapoc.motion.project_onto_closure`), at two
-  scales ``ε``.  Divided by ``ε`` the displacements keep a singular value
+  scales ``ε``, from the pose brought onto ``V`` first (where Gauss–Newton
+  stalled short of it, by Newton on the deflated system below: see
+  ``_onto_variety``).  Divided by ``ε`` the displacements keep a singular value
   of order one along every direction that ``V`` really has, while
   directions that exist only to first order are pulled back (they fall to
   the level of the projection's accuracy) and curvature gives singular
@@ -196,14 +198,17 @@ def _deflated_system(pose, flat, frame):
             np.vstack([jacobian, np.array(columns).T]))
 
 
-def _deflate(pose, flat, rank, u, vt):
-    """Newton on the deflated system: a pose on the variety to rounding, and its tangent.
+def _frame(rank, u, vt):
+    """The fixed frame of :func:`_schur` from the SVD of ``J`` and its rank."""
+    return (u[:, :rank], vt[:rank].T, u[:, rank:], vt[rank:].T)
+
+
+def _deflated_newton(pose, flat, frame):
+    """Newton on the deflated system from ``flat``: its best iterate and residual norm.
 
     The deflated system has a simple solution where the closure alone has a
-    multiple one, so Newton converges quadratically again; its Jacobian's
-    null space is the tangent space of the variety.
+    multiple one, so Newton converges quadratically again.
     """
-    frame = (u[:, :rank], vt[:rank].T, u[:, rank:], vt[rank:].T)
     best, best_norm = flat, float("inf")
     for _ in range(8):
         values, jacobian = _deflated_system(pose, flat, frame)
@@ -215,10 +220,52 @@ def _deflate(pose, flat, rank, u, vt):
         # the tangent directions have (finite-difference) zero singular values: cut them
         step, *_ = np.linalg.lstsq(jacobian, -values, rcond=RANK_TOLERANCE)
         flat = flat + step
-    flat = best
+    return best, best_norm
+
+
+def _deflate(pose, flat, rank, u, vt):
+    """A pose on the variety to rounding (:func:`_deflated_newton`), and its tangent.
+
+    The deflated Jacobian's null space is the tangent space of the variety.
+    """
+    frame = _frame(rank, u, vt)
+    flat, _ = _deflated_newton(pose, flat, frame)
     values, jacobian = _deflated_system(pose, flat, frame)
     kept, _, _, null = jacobian_rank(jacobian, SINGULAR_SHARE)
     return _at(pose, flat), null[kept:], float(np.linalg.norm(values))
+
+
+def _onto_variety(pose, start):
+    """The pose refined onto the variety before it is counted and sampled.
+
+    Returns the pose, its joint values and ``(rank, s, u, vt)`` of its closure
+    Jacobian read at :data:`SINGULAR_SHARE`.  Gauss–Newton on the closure
+    alone (:func:`project_onto_closure`) converges only linearly where the
+    rank drop persists along the variety: it stalls a distance δ off it with
+    a residual r of order δ² (1e-13 for δ of some 1e-7), and the singular
+    values that vanish on the variety stay of order δ, near the rank
+    tolerance, so that the first-order count (read at the rank tolerance)
+    and the samples (taken along the null space at :data:`SINGULAR_SHARE`)
+    see different ranks.  Where every singular value dropped at
+    :data:`SINGULAR_SHARE` is within what the pose resolves (below √r, see
+    there) and one lies above the rank tolerance, Newton on the deflated
+    system brings the pose onto the variety; its pose is taken where it
+    closes that system to :data:`_CLOSED`.  A singular value above √r is
+    the pose's own (a pose near a singularity, closed to rounding): the
+    deflation would pull the pose onto the singularity, and is not tried.
+    """
+    start, residual = project_onto_closure(pose, start)
+    pose = _at(pose, start)
+    rank, s, u, vt = jacobian_rank(closure_jacobian(pose), SINGULAR_SHARE)
+    top, dropped = max(1.0, s[0]), s[rank:]
+    unresolved = np.any(dropped > RANK_TOLERANCE * top)
+    if not unresolved or np.any(dropped > np.sqrt(residual) * top):
+        return pose, start, (rank, s, u, vt)
+    refined, closed = _deflated_newton(pose, start, _frame(rank, u, vt))
+    if closed > _CLOSED:
+        return pose, start, (rank, s, u, vt)
+    pose = _at(pose, refined)
+    return pose, refined, jacobian_rank(closure_jacobian(pose), SINGULAR_SHARE)
 
 
 def _at(pose, flat):
@@ -246,11 +293,7 @@ def local_dimension(pose: FloatPose, *, scales=SCALES, seed: int = MOTION_SEED,
         # full row rank with a clear margin: the implicit function theorem
         return LocalDimension(n - rank, n - rank, vt[rank:], "full-rank closure Jacobian",
                               True, (), pose)
-    # refine the pose onto the variety before sampling it
-    start, _ = project_onto_closure(pose, start)
-    pose = _at(pose, start)
-    jacobian = closure_jacobian(pose)
-    rank, s, u, vt = jacobian_rank(jacobian, SINGULAR_SHARE)
+    pose, start, (rank, s, u, vt) = _onto_variety(pose, start)
     first_order = n - rank
     kernel = vt[rank:]
     rng = np.random.default_rng(seed)

@@ -264,23 +264,13 @@ def test_shaky_rprr_file_translates_along_its_slides_only():
     _assert_translates_along_the_slide(analyze(load_mechanism(SHAKY_RPRR)))
 
 
-def test_shaky_rprr_draw_translates_along_its_slides_only():
-    _assert_translates_along_the_slide(analyze(shaky_rprr(3)))
-
-
-@pytest.mark.parametrize("seed", [1, 8])
-def test_shaky_rprr_draws_left_unclear_are_said_to_be(seed):
-    """Known limit: at these draws' walk poses the projection onto the variety stalls
-    (residual 1e-13 to 1e-12, two singular values of the Jacobian near 1e-8, where
-    they vanish on the variety), the first-order count reads 1 and the samples 2.
-    The answer is not the true 1T0R/1, but neither the first-order 1T2R/3 nor a
-    rigid 0T0R/0 (before the walk's bound, seed 1 did not move at all): the report
-    must say it is not clear-cut."""
-    report = analyze(shaky_rprr(seed))
-    assert report["full_cycle"]["moved"] is True
-    assert report["full_cycle"]["clear"] is False
-    assert (report["platform"]["type"], report["dof"]) != ("1T2R", 3)
-    assert report_problems(report) == []
+@pytest.mark.parametrize("seed", [1, 3, 8])
+def test_shaky_rprr_draw_translates_along_its_slides_only(seed):
+    """Draws 1 and 8 read 0T1R/1, UNCLEAR, before the pose was brought onto the variety
+    by deflated Newton before its count (their walk poses stalled with residuals of
+    1e-13 to 1e-12 and two singular values near 1e-8 that vanish on the variety, so
+    the first-order count read 1 and the samples 2)."""
+    _assert_translates_along_the_slide(analyze(shaky_rprr(seed)))
 
 
 def test_walk_of_the_shaky_rprr_stays_near_home_and_does_not_rotate():
