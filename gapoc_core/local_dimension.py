@@ -77,10 +77,14 @@ __all__ = ["SCALES", "SINGULAR_SHARE", "LocalDimension", "local_dimension", "jac
 #: the two distances (unit-scale joint values) at which the variety is sampled
 SCALES = (1e-2, 1e-3)
 #: a singular value that keeps at least this share of its size from the larger
-#: scale to the smaller one scales like ε (a real direction); curvature keeps
-#: only ε_small / ε_large = 0.1 of it, a pulled-back direction even less
+#: scale to the smaller one, and at most its inverse, scales like ε (a real
+#: direction, share 1); curvature keeps only ε_small / ε_large = 0.1 of it, a
+#: pulled-back direction even less, and a projection that stops at a fixed
+#: distance off the variety (a residual just below ``_CLOSED``) gains
+#: ε_large / ε_small = 10: the same factor the other way
 _KEPT_SHARE = 0.5
-#: the share below which a singular value clearly does not keep its size
+#: the share below which, or above whose inverse, a singular value clearly does
+#: not keep its size
 _LOST_SHARE = 0.25
 #: below this fraction of the largest, a sampled singular value is projection noise
 _NOISE = 1e-3
@@ -158,15 +162,22 @@ def _sample(pose, start, directions, scale):
 
 
 def _count(large, small):
-    """The dimension both scales show, the shares, and whether the count is clear."""
+    """The dimension both scales show, the shares, and whether the count is clear.
+
+    A direction counts where its share lies between :data:`_KEPT_SHARE` and its
+    inverse; the count is clear where every other share lies outside
+    :data:`_LOST_SHARE` and its inverse (or its value is noise).
+    """
     s_large = np.linalg.svd(large, compute_uv=False)
     s_small = np.linalg.svd(small, compute_uv=False)
     top = max(s_small[0] if s_small.size else 0.0, 1e-300)
     size = min(s_large.size, s_small.size)
     shares = tuple(float(s_small[k] / max(s_large[k], 1e-300)) for k in range(size))
-    kept = [s_small[k] > _NOISE * top and shares[k] >= _KEPT_SHARE for k in range(size)]
+    kept = [s_small[k] > _NOISE * top and _KEPT_SHARE <= shares[k] <= 1 / _KEPT_SHARE
+            for k in range(size)]
     dimension = int(sum(kept))
-    clear = all(kept[k] or shares[k] <= _LOST_SHARE or s_small[k] <= _NOISE * top
+    clear = all(kept[k] or not _LOST_SHARE < shares[k] < 1 / _LOST_SHARE
+                or s_small[k] <= _NOISE * top
                 for k in range(size)) and kept == sorted(kept, reverse=True)
     return dimension, shares, clear
 

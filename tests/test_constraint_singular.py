@@ -264,12 +264,14 @@ def test_shaky_rprr_file_translates_along_its_slides_only():
     _assert_translates_along_the_slide(analyze(load_mechanism(SHAKY_RPRR)))
 
 
-@pytest.mark.parametrize("seed", [1, 3, 8])
+@pytest.mark.parametrize("seed", [1, 2, 3, 8, 15])
 def test_shaky_rprr_draw_translates_along_its_slides_only(seed):
     """Draws 1 and 8 read 0T1R/1, UNCLEAR, before the pose was brought onto the variety
     by deflated Newton before its count (their walk poses stalled with residuals of
     1e-13 to 1e-12 and two singular values near 1e-8 that vanish on the variety, so
-    the first-order count read 1 and the samples 2)."""
+    the first-order count read 1 and the samples 2).  Draws 2 and 15 read 1T0R/1 and
+    1T1R/2, UNCLEAR, until a sampled share that grows as the scale shrinks (a
+    projection stopped off the variety) was no longer counted as a direction."""
     _assert_translates_along_the_slide(analyze(shaky_rprr(seed)))
 
 
