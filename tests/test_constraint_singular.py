@@ -275,6 +275,22 @@ def test_shaky_rprr_draw_translates_along_its_slides_only(seed):
     _assert_translates_along_the_slide(analyze(shaky_rprr(seed)))
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 4, 5, 7, 9, 10, 11, 12, 13, 14, 16, 17, 18, 19, 20])
+def test_more_shaky_rprr_draws_translate_along_their_slides_only(seed):
+    _assert_translates_along_the_slide(analyze(shaky_rprr(seed)))
+
+
+def test_shaky_rprr_draw_6_reads_right_but_says_it_is_not_clear_cut():
+    """Known limit: at draw 6's second walk pose, once deflated onto the variety,
+    the samples lose the real direction; the walks disagree and the report says so.
+    The answer is still the true 1T0R with DOF 1."""
+    report = analyze(shaky_rprr(6))
+    assert (report["platform"]["type"], report["dof"]) == ("1T0R", 1)
+    assert report["full_cycle"]["clear"] is False
+    assert report_problems(report) == []
+
+
 def test_walk_of_the_shaky_rprr_stays_near_home_and_does_not_rotate():
     """Each step's Newton correction lands within FARTHEST steps of its start."""
     mechanism = load_mechanism(SHAKY_RPRR)
