@@ -2,7 +2,8 @@
 
 Each target runs in a fresh private cache (cold), ``jobs`` workers, and the
 table row gives the class multisets, leg sets, the options of the per-leg
-vocabulary, those left by Yang's intersection rules, those built, the mixed
+vocabulary, those left by Yang's intersection rules, those of them one bare
+draw shows too little mobile (:mod:`gapoc.synth.draw_screen`), those built, the mixed
 candidates accepted, the mixed rows verified / rejected by finite motion,
 the wall time of the mixed stage and of the whole run, and the load average.
 
@@ -39,7 +40,8 @@ def run_one(target, branches, max_joints, jobs, check):
             "classes": c["mixed_classes"], "multisets": c["mixed_leg_sets"],
             "leg_sets_with_options": c["mixed_leg_sets"] - c["mixed_leg_sets_without_options"],
             "vocabulary": c["mixed_options_vocabulary"], "pruned": c["mixed_options_pruned"],
-            "options": c["mixed_options"], "built": c["mixed_options_evaluated"],
+            "options": c["mixed_options"], "drawn_out": c["mixed_options_drawn_out"],
+            "built": c["mixed_options_evaluated"],
             "accepted": c["mixed_accepted"], "mixed_rows": len(mixed_rows),
             "mixed_rejected": len(mixed_rejected),
             "disagreements": c.get("mixed_rule_disagreements", ""),
@@ -68,7 +70,8 @@ def run_stage(target, branches, max_joints, jobs, check):
             "classes": c["mixed_classes"], "multisets": c["mixed_leg_sets"],
             "leg_sets_with_options": c["mixed_leg_sets"] - c["mixed_leg_sets_without_options"],
             "vocabulary": c["mixed_options_vocabulary"], "pruned": c["mixed_options_pruned"],
-            "options": c["mixed_options"], "built": c["mixed_options_evaluated"],
+            "options": c["mixed_options"], "drawn_out": c["mixed_options_drawn_out"],
+            "built": c["mixed_options_evaluated"],
             "accepted": c["mixed_accepted"], "mixed_rows": "not verified",
             "mixed_rejected": "", "disagreements": c.get("mixed_rule_disagreements", ""),
             "rows": "", "mixed_s": round(done - built, 1), "verification_s": "",
@@ -93,7 +96,7 @@ def main(argv=None):
         return
     print("| target | classes | multisets | with options | vocabulary | pruned | left | built "
           "| accepted | mixed rows | rejected | mixed s | verification s | total s | load |")
-    print("| --- " * 15 + "|")
+    print("| --- " * 16 + "|")
     for target in args.target:
         with tempfile.TemporaryDirectory(prefix="gapoc-bench-mixed-") as cache:
             env = dict(os.environ, GAPOC_CACHE=cache)
@@ -108,7 +111,8 @@ def main(argv=None):
             r = json.loads(out.stdout.strip().splitlines()[-1])
             print(f"| {r['target']} | {r['classes']} | {r['multisets']} | "
                   f"{r['leg_sets_with_options']} | {r['vocabulary']} | {r['pruned']} | "
-                  f"{r['options']} | {r['built']} | {r['accepted']} | {r['mixed_rows']} | "
+                  f"{r['options']} | {r['drawn_out']} | {r['built']} | {r['accepted']} | "
+                  f"{r['mixed_rows']} | "
                   f"{r['mixed_rejected']} | {r['mixed_s']} | {r['verification_s']} | "
                   f"{r['total_s']} | {before:.1f} → {after:.1f} |"
                   + (f" disagreements {r['disagreements']}" if args.check else ""), flush=True)

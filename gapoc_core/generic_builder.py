@@ -35,7 +35,7 @@ from .notation_printer import format_structure
 from .genericity import DIRECTION_KINDS, describe, implies, relations_holding, unstated_relations
 from .structure import JOINT_AXES, Conflict, Structure, joint_name, plan_structure
 
-__all__ = ["build_mechanism"]
+__all__ = ["build_mechanism", "draw_instance"]
 
 #: draws of the whole geometry before giving up on a generic instance
 _ATTEMPTS = 60
@@ -50,7 +50,6 @@ _DRAWS_PER_ORDER = 10
 _ORDERS_WHEN_FORCED = 3
 _DIRECTION_BOUND = 5
 _POSITION_BOUND = 9
-
 
 
 def _random_vector(basis, rng, bound):
@@ -422,6 +421,32 @@ def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None
                             f"of {_ATTEMPTS} draws {worst}; {advice}")
     mechanism = replace(mechanism, name=text if name is None else name)
     return replace(mechanism, notes=_implied_note(plan, mechanism, found))
+
+
+def draw_instance(structure: Structure, seed: int = 0) -> Mechanism | None:
+    """One draw of ``structure``'s geometry with no genericity check: for screens.
+
+    The stated relations hold exactly; unstated ones may hold too, so the
+    draw is special at worst: each of its ranks (a leg's twists, the loop's
+    closure) can only be lower than a generic instance's.  None when the
+    relations cannot all hold (or the first direction order gets stuck).
+
+    >>> m = draw_instance(parse_structure("R-R; 1⊥2"), seed=2)
+    >>> a, b = (j.axis for j in m.branches[0].joints)
+    >>> sum(x * y for x, y in zip(a, b))
+    Fraction(0, 1)
+    """
+    try:
+        plan = plan_structure(structure)
+    except Conflict:
+        return None
+    rng = random.Random(seed)
+    pitches = _draw_pitches(structure, rng)
+    directions, cranks, problem = _draw_directions(plan, _direction_order(plan), rng)
+    if problem is not None:
+        return None
+    return _mechanism(plan, directions, cranks, *_draw_positions(plan, directions, rng),
+                      pitches, "draw")
 
 
 class _Geometry(NamedTuple):

@@ -4,7 +4,8 @@
 Every multiset of leg POC classes that the dimension bounds allow
 (:func:`gapoc.synth.mixed.mixed_leg_sets`) is one :class:`MixedTask`;
 :func:`evaluate_mixed` tries its per-leg assembly options weakest first, less
-those Yang's intersection rules rule out (:mod:`gapoc.synth.mixed_rules`),
+those Yang's intersection rules rule out (:mod:`gapoc.synth.mixed_rules`) and
+those one bare draw shows too little mobile (:mod:`gapoc.synth.draw_screen`),
 minimal by geometry as the symmetric search
 (:func:`gapoc.synth.search.evaluate_assemblies`);
 :func:`mixed_candidates` runs every task and, in the check mode, the whole
@@ -19,12 +20,17 @@ from typing import NamedTuple
 
 from .assembly import build_mixed_mechanism
 from .branches import instance_seed
-from .mixed import is_weaker_mixed, mixed_assembly_options, mixed_leg_sets, named_classes
+from .draw_screen import mobility_short_of
+from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_leg_sets, mixed_structure_value,
+                    named_classes)
 from .parallel import chunked
 from .patterns import parse_key
 from .search import _minimal_assemblies
 
 __all__ = ["MixedTask", "evaluate_mixed", "mixed_candidates", "mixed_pruning_disagreements"]
+
+#: the salt of the bare draw that screens an option (:mod:`gapoc.synth.draw_screen`)
+_DRAW_SALT = 1009
 
 
 class MixedTask(NamedTuple):
@@ -42,6 +48,7 @@ class MixedTask(NamedTuple):
     expected: tuple
     prune: bool = True
     texts: tuple = ()     # the legs' qualified POC texts: conditions only on the named classes
+    draws: bool = True    # with ``prune``: also refuse the options one bare draw shows short
 
 
 def _mixed_seed(keys, assembly=None, salt=0):
@@ -56,20 +63,23 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
 
     The options are the per-leg vocabulary (:func:`~gapoc.synth.mixed.mixed_assembly_options`;
     P and Pa classes too when the target has fewer than three translations),
-    less those Yang's intersection rules rule out (unless ``task.prune`` is
-    False), minimal by geometry as in :func:`~gapoc.synth.search.evaluate_assemblies`.  ``counts``:
-    ``options_vocabulary``, ``options_pruned``, ``options`` (left) and
-    ``options_evaluated`` (with an instance built).
+    less those Yang's intersection rules rule out and, of those left, those one
+    bare draw shows too little mobile (:mod:`gapoc.synth.draw_screen`; neither
+    when ``task.prune`` is False), minimal by geometry as in
+    :func:`~gapoc.synth.search.evaluate_assemblies`.  ``counts``:
+    ``options_vocabulary``, ``options_pruned``, ``options`` (left),
+    ``options_drawn_out`` (refused by the draw) and ``options_evaluated``
+    (with an instance built).
 
     >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2           # 3T1R, 4 legs
     >>> _, accepted, counts = evaluate_mixed(MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4))
     >>> [o.text for o in accepted], counts
     (['0∥|1∥|0∥|1∥'], {'options_vocabulary': 81, 'options_pruned': 12, 'options': 1, \
-'options_evaluated': 1})
+'options_drawn_out': 0, 'options_evaluated': 1})
     """
     from .mixed_rules import IntersectionScreen
 
-    keys, a, b, allow_idle, expected, prune, texts = task
+    keys, a, b, allow_idle, expected, prune, texts, draws = task
     patterns = [parse_key(k) for k in keys]
     screen = IntersectionScreen(patterns, expected, a, b, _mixed_seed(keys)) if prune else None
     named = [named_classes(p, t) for p, t in zip(patterns, texts)] if prune and texts else None
@@ -81,7 +91,17 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
         return lambda salt: build_mixed_mechanism(patterns, _mixed_seed(keys, option, salt),
                                                   expected, assembly=option)
 
-    accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle)
+    counts["options_drawn_out"] = 0
+    leg_dims = [numbers[0] for numbers in expected]
+
+    def allows(option):
+        short = mobility_short_of(mixed_structure_value(patterns, option),
+                                  _mixed_seed(keys, option, _DRAW_SALT), leg_dims, a + b)
+        counts["options_drawn_out"] += short
+        return not short
+
+    accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle,
+                                              allows=allows if prune and draws else None)
     counts["options_evaluated"] = evaluated
     return keys, accepted, counts
 
@@ -104,7 +124,8 @@ def mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=
     accepted = [(keys, option) for keys, options, _ in evaluated for option in options]
     counts = {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
               "mixed_accepted": len(accepted)}
-    for name in ("options_vocabulary", "options_pruned", "options", "options_evaluated"):
+    for name in ("options_vocabulary", "options_pruned", "options", "options_drawn_out",
+                 "options_evaluated"):
         counts[f"mixed_{name}"] = sum(c[name] for _, _, c in evaluated)
     counts["mixed_leg_sets_without_options"] = sum(1 for _, _, c in evaluated if not c["options"])
     if check_rules:

@@ -98,7 +98,8 @@ def test_mixed_rows_exist_and_are_verified(mixed_run):
 def test_counts_add_up(mixed_run):
     _, result = mixed_run
     c = result.counts
-    assert c["mixed_options_evaluated"] <= c["mixed_options"] <= c["mixed_options_vocabulary"]
+    assert c["mixed_options_evaluated"] + c["mixed_options_drawn_out"] <= c["mixed_options"] \
+        <= c["mixed_options_vocabulary"]
     assert c["mixed_accepted"] <= c["mixed_options_evaluated"]
 
 

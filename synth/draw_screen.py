@@ -1,0 +1,81 @@
+"""One exact draw that rules out an assembly with too little motion, before it is built.
+
+Building an assembly's generic instance (:func:`gapoc.generic_builder.build_mechanism`:
+draws checked for unstated relations, each leg's numbers confirmed) costs
+about ten times a bare draw of its geometry
+(:func:`gapoc.generic_builder.draw_instance`).  Most mixed assemblies the
+intersection rules leave are rigid or too little mobile, and one bare draw
+shows it, exactly, with no genericity check:
+
+* a draw satisfies the stated relations, so it is an instance of the
+  assembly, generic or special;
+* at a special instance every rank can only be lower than at a generic one;
+* with each leg's twist rank at its generic value ``dim V_i`` (checked), the
+  platform's motion has ``dim ∩ V_i = Σ dim V_i − rank(closure)`` and the DOF
+  is ``Σ f_i − rank(closure)``: both can only be higher than generic.
+
+So when the draw's legs keep their ranks and its DOF or platform dimension is
+below the target's dimension, no generic instance reaches it and the
+assembly is refused; any other draw (a leg's rank lower, no draw) refuses
+nothing.  Ranks are exact (integer elimination on the draw's integer twists).
+The check mode (``prune=False`` of :func:`gapoc.synth.mixed_search.evaluate_mixed`)
+builds every option without it.
+
+Examples
+--------
+>>> from gapoc.notation import parse_structure
+>>> rigid = parse_structure("3-{-R-R-R-}")              # 3 × 3 freedoms, three loops of 6
+>>> mobility_short_of(rigid, 1, [3, 3, 3], 3)
+True
+>>> planar = parse_structure("3-{-R∥R∥R-}[1∥d]")        # 2T1R: the target is reached
+>>> mobility_short_of(planar, 1, [3, 3, 3], 3)
+False
+"""
+
+from __future__ import annotations
+
+from gapoc.exact import integer_rank
+from gapoc.generic_builder import draw_instance
+from gapoc.integer_linalg import integer_row
+from gapoc.mechanism import branch_pairs, twist
+
+__all__ = ["draw_ranks", "mobility_short_of"]
+
+_ORIGIN = (0, 0, 0)
+
+
+def draw_ranks(mechanism) -> tuple[list[int], int, int]:
+    """``(rank of each leg's twists, rank of the loop closure, number of freedoms)``.
+
+    The closure's rows are the freedoms: leg 1's twist in every one of the
+    ``n − 1`` blocks, leg i's (i > 1) negated in block ``i − 1``; its null
+    space is the mechanism's first-order motion.  Ranks do not depend on the
+    point the twists are measured at (the origin here).
+
+    >>> from gapoc.notation import parse_structure
+    >>> draw_ranks(draw_instance(parse_structure("2-{-P-P-}"), seed=1))
+    ([2, 2], 3, 4)
+    """
+    legs = [[integer_row(twist(p, _ORIGIN)) for p in branch_pairs(b)]
+            for b in mechanism.branches]
+    blocks = len(legs) - 1
+    rows = [t * blocks for t in legs[0]]
+    for i, leg in enumerate(legs[1:]):
+        rows += [[0] * (6 * i) + [-x for x in t] + [0] * (6 * (blocks - i - 1)) for t in leg]
+    return [integer_rank(leg) for leg in legs], integer_rank(rows) if blocks else 0, len(rows)
+
+
+def mobility_short_of(structure, seed: int, leg_dims, dimension: int) -> bool:
+    """Whether no generic instance of ``structure`` has DOF and platform dimension ≥ ``dimension``.
+
+    ``leg_dims``: each leg's generic twist rank (its POC dim).  True only when
+    one draw (``seed``) proves it; False when it does not (a draw that
+    cannot be made or whose legs lose rank proves nothing).
+    """
+    mechanism = draw_instance(structure, seed)
+    if mechanism is None:
+        return False
+    ranks, closure, freedoms = draw_ranks(mechanism)
+    if ranks != list(leg_dims):
+        return False
+    return freedoms - closure < dimension or sum(ranks) - closure < dimension

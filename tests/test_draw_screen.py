@@ -1,0 +1,101 @@
+"""The bare-draw screen of mixed assemblies (:mod:`gapoc.synth.draw_screen`).
+
+Checked against the engine on built generic instances: the draw's ranks give
+the engine's DOF and platform dimension on the instance itself; on a fresh
+draw of the same assembly whose legs keep their ranks, DOF and dimension are
+never below the generic instance's (a special draw only moves more); and
+every assembly the screen refuses really has too little motion, on random
+leg sets and options of the vocabulary.
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+from pathlib import Path
+
+import pytest
+
+from gapoc.notation import parse_structure
+from gapoc.generic_builder import draw_instance
+from gapoc.synth.assembly import build_mixed_mechanism
+from gapoc.synth.branches import instance_seed
+from gapoc.synth.draw_screen import draw_ranks, mobility_short_of
+from gapoc.synth.library import build_library
+from gapoc.synth.mixed import mixed_assembly_options, mixed_structure_value
+from gapoc.synth.patterns import parse_key
+from gapoc.synth.search import mechanism_numbers
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from synth_fixtures import synth_cache  # noqa: E402,F401
+
+
+def _leg_sets(records, a, b, count, seed):
+    keys = sorted(k for k, r in records.items() if r.dim and not r.degenerate and r.persistent
+                  and r.translations >= a and r.rotations >= b and not r.conditional)
+    rng = random.Random(seed)
+    return [tuple(rng.sample(keys, 3)) for _ in range(count)]
+
+
+def _assemblies(target, count, seed):
+    """Random (patterns, numbers, option, generic instance) of the mixed vocabulary."""
+    a, b = int(target[0]), int(target[2])
+    records = build_library(3, jobs=1).records
+    for keys in _leg_sets(records, a, b, count, seed):
+        patterns = [parse_key(k) for k in keys]
+        numbers = [records[k].numbers for k in keys]
+        options = mixed_assembly_options(patterns, prismatic=a < 3)
+        for option in random.Random(seed).sample(options, min(5, len(options))):
+            mechanism = build_mixed_mechanism(patterns, instance_seed("+".join(keys), 3),
+                                              numbers, assembly=option)
+            if mechanism is not None:
+                yield patterns, numbers, option, mechanism
+
+
+@pytest.mark.parametrize("target", ["2T1R", "1T2R", "0T3R"])
+def test_draw_ranks_give_the_engines_numbers_on_the_instance(target, synth_cache):
+    checked = 0
+    for _, numbers, _, mechanism in _assemblies(target, 8, seed=3):
+        ranks, closure, freedoms = draw_ranks(mechanism)
+        engine = mechanism_numbers(mechanism)
+        assert ranks == [n[0] for n in numbers]
+        assert freedoms - closure == engine["dof"]
+        assert sum(ranks) - closure == engine["dim"]
+        checked += 1
+    assert checked >= 10
+
+
+@pytest.mark.parametrize("target", ["2T1R", "1T2R", "0T3R"])
+def test_a_draw_never_moves_less_than_a_generic_instance(target, synth_cache):
+    compared = refused = 0
+    a, b = int(target[0]), int(target[2])
+    for patterns, numbers, option, mechanism in _assemblies(target, 12, seed=11):
+        structure = mixed_structure_value(patterns, option)
+        engine = mechanism_numbers(mechanism)
+        for seed in range(3):
+            draw = draw_instance(structure, seed)
+            if draw is None:
+                continue
+            ranks, closure, freedoms = draw_ranks(draw)
+            if ranks != [n[0] for n in numbers]:
+                continue
+            assert freedoms - closure >= engine["dof"], (structure, seed)
+            assert sum(ranks) - closure >= engine["dim"], (structure, seed)
+            compared += 1
+            if mobility_short_of(structure, seed, [n[0] for n in numbers], a + b):
+                assert engine["dof"] < a + b or engine["dim"] < a + b, (structure, seed)
+                refused += 1
+    assert compared >= 20 and refused >= 1
+
+
+def test_a_leg_short_of_its_rank_proves_nothing():
+    rigid = parse_structure("3-{-R-R-R-}")
+    assert mobility_short_of(rigid, 1, [3, 3, 3], 3)
+    assert not mobility_short_of(rigid, 1, [4, 3, 3], 3)   # the draw's leg 1 has rank 3
+
+
+def test_a_draw_that_cannot_be_made_proves_nothing():
+    # three mutually ⊥ directions and a fourth ⊥ all three: no direction is left
+    impossible = parse_structure("R-R-R-R; 1⊥2, 1⊥3, 2⊥3, 4⊥1, 4⊥2, 4⊥3")
+    assert draw_instance(impossible) is None
+    assert not mobility_short_of(impossible, 0, [4], 1)
