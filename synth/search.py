@@ -41,7 +41,7 @@ from gapoc.subspace import Subspace
 
 from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
-                       structure_notation)
+                       structure_notation, structure_value)
 from .branches import generic_reference_point, instance_seed
 from .library import build_library, cache_directory
 from .mixed import mixed_assembly_symbols, mixed_assembly_words, mixed_structure
@@ -232,6 +232,9 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
         from .assembly_rules import AssemblyScreen
 
         allows = AssemblyScreen(pattern, expected, n, a, b, seed=key).allows
+        if expected is not None:
+            allows = _and_not_short(allows, lambda o: structure_value(pattern, n, o),
+                                    instance_seed(key, _DRAW_SALT), [expected[0]] * n, a + b)
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
@@ -240,6 +243,18 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle,
                                               allows)
     return key, accepted, evaluated
+
+
+#: the salt of the bare draw that screens an option (:mod:`gapoc.synth.draw_screen`)
+_DRAW_SALT = 1009
+
+
+def _and_not_short(allows, structure_of, seed, leg_dims, dimension):
+    """``allows`` and, for the options it lets through, no bare draw too little mobile."""
+    from .draw_screen import mobility_short_of
+
+    return lambda option: allows(option) and not mobility_short_of(
+        structure_of(option), seed, leg_dims, dimension)
 
 
 def ordered_options(pattern, a: int) -> list:
