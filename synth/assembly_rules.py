@@ -31,8 +31,11 @@ only make intersections larger than the generic ones, so a draw can keep a
 hopeless option but never drop a good one.  ``prune=False`` of
 :class:`gapoc.synth.search.AssemblyTask` builds every option; the tests
 (``tests/test_assembly_rules.py``) build the dropped ones at max-joints 3 and
-find none accepted.  ``--check-rules`` does not rebuild the symmetric
-options the screen drops (it does for mixed assemblies).
+find none accepted.  The search also refuses an option one bare draw shows
+too little mobile (:mod:`gapoc.synth.draw_screen`).  ``--check-rules``
+searches every pattern with no pruning too and counts the options accepted
+there that the pruned search loses (:func:`pruning_disagreements`), as it
+does for mixed assemblies.
 
 Examples
 --------
@@ -182,4 +185,38 @@ def dropped_but_accepted(task) -> list:
         if _accepted_generically(_memo(build), a, b, allow_idle)[0]:
             out.append(option)
     return out
+
+
+def pruning_disagreements(pruned, unpruned, tasks) -> list:
+    """The ``(key, option)`` accepted by the unpruned search (``prune=False``) that the
+    pruned one loses: no option of the same or a weaker geometry kept for the key.
+
+    ``pruned``, ``unpruned``: the results of
+    :func:`~gapoc.synth.search.evaluate_assemblies` (``(key, options, built)``);
+    ``tasks``: the :class:`~gapoc.synth.search.AssemblyTask` of each key.
+
+    >>> from gapoc.synth.branches import branch_record
+    >>> from gapoc.synth.search import AssemblyTask, evaluate_assemblies
+    >>> key = "R.P.P|0.1.2|||"
+    >>> task = AssemblyTask(key, 2, 1, 3, False, branch_record(key).numbers)
+    >>> pruned, whole = evaluate_assemblies(task), evaluate_assemblies(task._replace(prune=False))
+    >>> pruning_disagreements([pruned], [whole], [task])
+    []
+    >>> pruning_disagreements([(key, [], 0)], [whole], [task]) == [(key, o) for o in whole[1]]
+    True
+    """
+    from .assembly import build_parallel_mechanism
+    from .minimality import lost_options
+    from .patterns import parse_key
+    from .search import _seed
+
+    by_key = {task.key: task for task in tasks}
+
+    def instance(key, option):
+        task = by_key[key]
+        return build_parallel_mechanism(parse_key(key), task.n, option, _seed(key, option, 0),
+                                        expected=task.expected)
+
+    return lost_options([(k, o) for k, options, _ in unpruned for o in options],
+                        [(k, o) for k, options, _ in pruned for o in options], instance)
 

@@ -71,8 +71,9 @@ def _target_texts(targets, targets_file) -> list:
                    "pattern.  [default: 4 for legs of up to 4 joints, 1 for longer legs]")
 @click.option("--check-rules", is_flag=True,
               help="Run the GA engine on every branch pattern and report where Yang's union "
-                   "rules disagree (the rows are the same as without it); with --mixed, "
-                   "build every mixed assembly and count those the pruning would lose.")
+                   "rules disagree (the rows are the same as without it); search every "
+                   "assembly with no pruning too (with --mixed every mixed one) and count "
+                   "those the pruning would lose.")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @click.option("--sort", metavar="COLUMN",
               help="Order the CSV and the page by this column (default: the practical score).")

@@ -26,7 +26,8 @@ from __future__ import annotations
 
 from gapoc.genericity import implies, relations_holding
 
-__all__ = ["geometry", "is_weaker_geometry", "same_geometry", "relate", "implies"]
+__all__ = ["geometry", "is_weaker_geometry", "same_geometry", "relate", "implies",
+           "lost_options"]
 
 
 def geometry(mechanism) -> frozenset:
@@ -60,3 +61,40 @@ def relate(a: frozenset, b: frozenset):
     if above:
         return "stronger"
     return None
+
+
+def lost_options(full, pruned, instance) -> list:
+    """The ``(key, option)`` of ``full`` with no option of ``pruned`` of the same or a
+    weaker geometry for the same key: what a pruned search loses of an unpruned one.
+
+    ``full``, ``pruned``: accepted ``(key, option)`` pairs; ``instance(key,
+    option)``: the first instance the search builds (None if it cannot), whose
+    geometry is compared.  One geometry written with other labels is one row.
+
+    >>> from gapoc.notation import build_mechanism
+    >>> def instance(key, option):
+    ...     return build_mechanism(f"3-{{-R-P-}}{option}", seed=1)
+    >>> lost_options([("RP", "[1∥d]")], [("RP", "[1⊥d]")], instance)
+    []
+    >>> lost_options([("RP", "[1⊥d]")], [("RP", "[1∥d]")], instance)
+    [('RP', '[1⊥d]')]
+    """
+    kept = {}
+    for key, option in pruned:
+        kept.setdefault(key, []).append(option)
+
+    def shape(key, option):
+        mechanism = instance(key, option)
+        return None if mechanism is None else geometry(mechanism)
+
+    out = []
+    for key, option in full:
+        if option in kept.get(key, ()):
+            continue
+        mine = shape(key, option)
+        others = [shape(key, o) for o in kept.get(key, ())]
+        if mine is None or not any(g is not None and (same_geometry(g, mine) or
+                                                      is_weaker_geometry(g, mine))
+                                   for g in others):
+            out.append((key, option))
+    return out

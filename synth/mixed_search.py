@@ -158,28 +158,13 @@ def mixed_pruning_disagreements(full, pruned, tasks) -> list:
     >>> mixed_pruning_disagreements(full, [], {keys: task}) == full
     True
     """
-    from .minimality import geometry, is_weaker_geometry, same_geometry
+    from .minimality import lost_options
 
-    kept = {}
-    for keys, option in pruned:
-        kept.setdefault(keys, []).append(option)
+    def instance(keys, option):
+        return build_mixed_mechanism([parse_key(k) for k in keys], _mixed_seed(keys, option),
+                                     tasks[keys].expected, assembly=option)
 
-    def shape(keys, option):
-        mechanism = build_mixed_mechanism([parse_key(k) for k in keys], _mixed_seed(keys, option),
-                                          tasks[keys].expected, assembly=option)
-        return None if mechanism is None else geometry(mechanism)
-
-    out = []
-    for keys, option in full:
-        if option in kept.get(keys, ()):
-            continue
-        mine = shape(keys, option)
-        others = [shape(keys, o) for o in kept.get(keys, ())]
-        if mine is None or not any(g is not None and (same_geometry(g, mine) or
-                                                      is_weaker_geometry(g, mine))
-                                   for g in others):
-            out.append((keys, option))
-    return out
+    return lost_options(full, pruned, instance)
 
 
 def evaluate_mixed_chunk(tasks):

@@ -182,6 +182,9 @@ def summary_table(result, limit: int = 25) -> str:
                      f"{c['twin_rows']} other writings of {c['twin_groups']} chains in "
                      f"variants, {c['special_cases']} special cases under their family; "
                      f"{inactive} rows with inactive joints")
+    if "assembly_rule_disagreements" in c:
+        lines.append(f"  check-rules: {c['assembly_rule_disagreements']} assemblies accepted "
+                     f"with no pruning that the rules and the bare draw drop")
     if "verified_in_full" in c:
         differ = c["assembly_twin_disagreements"] + c["twin_prediction_disagreements"]
         lines.append(f"  shared by the writings of a chain: {c['assemblies_read_from_a_twin']} "

@@ -523,6 +523,12 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     evaluated, assembly_counts = evaluate_sharing_twins(
         tasks, lambda tasks: cached_results(store, evaluate_assemblies, tasks, assembler),
         ordered_options, check=check_rules)
+    if check_rules:     # the same search with no pruning: what the screens lose
+        from .assembly_rules import pruning_disagreements
+
+        whole = assembler(None, [t._replace(prune=False) for t in tasks])
+        assembly_counts["assembly_rule_disagreements"] = len(
+            pruning_disagreements(evaluated, whole, tasks))
     accepted = [(key, option) for key, options, _ in evaluated for option in options]
     assemblies_tried = sum(count for _, _, count in evaluated)
     seconds["assemblies"] = lap()

@@ -97,3 +97,18 @@ def test_the_screen_is_asked_only_about_options_the_search_would_build(key, monk
     assert len(ordered_options(parse_key(key), 3)) > len(asked) > 0
     assert not any(is_weaker(done, option) for option in asked for done in accepted
                    if done != option)
+
+
+def test_check_rules_counts_the_options_the_screens_lose(synth_cache, monkeypatch):
+    """``--check-rules`` searches every pattern with no pruning too: 0 lost on a real run,
+    and a bare-draw screen made wrong on purpose (refusing everything) is caught."""
+    import gapoc.synth.draw_screen as draw_screen
+    from gapoc.synth.search import synthesize
+
+    right = synthesize("1T0R", max_joints=2, jobs=1, check_rules=True, cache=False)
+    assert right.rows and right.counts["assembly_rule_disagreements"] == 0
+    monkeypatch.setattr(draw_screen, "mobility_short_of", lambda *_: True)
+    wrong = synthesize("1T0R", max_joints=2, jobs=1, check_rules=True, cache=False)
+    assert not wrong.rows and wrong.counts["assembly_rule_disagreements"] >= len(right.rows)
+    assert "assembly_rule_disagreements" not in \
+        synthesize("1T0R", max_joints=2, jobs=1, cache=False).counts

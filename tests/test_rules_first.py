@@ -177,6 +177,7 @@ def test_check_rules_writes_the_same_files(tmp_path, cli_env):
     assert {k: v for k, v in files.items() if k != "index.html"} == \
         {k: v for k, v in check_files.items() if k != "index.html"}
     assert "agree on every pattern" in outputs["check"][1]
+    assert outputs["check"][1].count("check-rules: 0 assemblies accepted with no pruning") == 2
     assert "check-rules" not in outputs["rules"][1]
 
 
