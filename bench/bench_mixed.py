@@ -94,8 +94,9 @@ def main(argv=None):
         print(json.dumps(run(target, int(legs) if legs else None, args.max_joints,
                              args.jobs, args.check)))
         return
-    print("| target | classes | multisets | with options | vocabulary | pruned | left | drawn out | built "
-          "| accepted | mixed rows | rejected | mixed s | verification s | total s | load |")
+    print("| target | classes | multisets | with options | vocabulary | pruned | left "
+          "| drawn out | built | accepted | mixed rows | rejected | mixed s | verification s "
+          "| total s | load |")
     print("| --- " * 16 + "|")
     for target in args.target:
         with tempfile.TemporaryDirectory(prefix="gapoc-bench-mixed-") as cache:
