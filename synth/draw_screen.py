@@ -39,8 +39,10 @@ from gapoc.generic_builder import draw_instance
 from gapoc.integer_linalg import integer_row
 from gapoc.mechanism import branch_pairs, twist
 
-__all__ = ["draw_ranks", "mobility_short_of"]
+__all__ = ["DRAW_SALT", "draw_ranks", "mobility_short_of"]
 
+#: the seed salt of the bare draw that screens an option (apart from the instances' salts)
+DRAW_SALT = 1009
 _ORIGIN = (0, 0, 0)
 
 

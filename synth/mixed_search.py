@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 from .assembly import build_mixed_mechanism
 from .branches import instance_seed
-from .draw_screen import mobility_short_of
+from .draw_screen import DRAW_SALT, mobility_short_of
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_leg_sets, mixed_structure_value,
                     named_classes)
 from .parallel import chunked
@@ -28,9 +28,6 @@ from .patterns import parse_key
 from .search import _minimal_assemblies
 
 __all__ = ["MixedTask", "evaluate_mixed", "mixed_candidates", "mixed_pruning_disagreements"]
-
-#: the salt of the bare draw that screens an option (:mod:`gapoc.synth.draw_screen`)
-_DRAW_SALT = 1009
 
 
 class MixedTask(NamedTuple):
@@ -96,7 +93,7 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
 
     def allows(option):
         short = mobility_short_of(mixed_structure_value(patterns, option),
-                                  _mixed_seed(keys, option, _DRAW_SALT), leg_dims, a + b)
+                                  _mixed_seed(keys, option, DRAW_SALT), leg_dims, a + b)
         counts["options_drawn_out"] += short
         return not short
 

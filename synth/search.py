@@ -223,6 +223,8 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
 
     Minimal by geometry (:func:`_minimal_assemblies`): an option is kept only
     when no accepted option's instance is weaker than (or the same as) its own.
+    With ``prune``, an option the assembly rules rule out, or one bare draw shows
+    too little mobile (:mod:`gapoc.synth.draw_screen`), is not built.
     """
     key, a, b, n, allow_idle, expected, prune = task
     pattern = parse_key(key)
@@ -234,7 +236,7 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
         allows = AssemblyScreen(pattern, expected, n, a, b, seed=key).allows
         if expected is not None:
             allows = _and_not_short(allows, lambda o: structure_value(pattern, n, o),
-                                    instance_seed(key, _DRAW_SALT), [expected[0]] * n, a + b)
+                                    key, [expected[0]] * n, a + b)
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
@@ -245,14 +247,11 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     return key, accepted, evaluated
 
 
-#: the salt of the bare draw that screens an option (:mod:`gapoc.synth.draw_screen`)
-_DRAW_SALT = 1009
-
-
-def _and_not_short(allows, structure_of, seed, leg_dims, dimension):
+def _and_not_short(allows, structure_of, key, leg_dims, dimension):
     """``allows`` and, for the options it lets through, no bare draw too little mobile."""
-    from .draw_screen import mobility_short_of
+    from .draw_screen import DRAW_SALT, mobility_short_of
 
+    seed = instance_seed(key, DRAW_SALT)
     return lambda option: allows(option) and not mobility_short_of(
         structure_of(option), seed, leg_dims, dimension)
 
@@ -476,8 +475,9 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     representative mechanism per multiset of POC classes and minimal assembly
     of the per-leg vocabulary, pruned by Yang's intersection rules
     (:mod:`gapoc.synth.mixed`, :mod:`gapoc.synth.mixed_rules`); with
-    ``check_rules`` every mixed option is built and the accepted ones the
-    rules would drop are counted (``mixed_rule_disagreements``).  The branch library is built for
+    ``check_rules`` every assembly is also searched unpruned and the accepted ones the
+    pruning loses are counted (``assembly_rule_disagreements``,
+    ``mixed_rule_disagreements``).  The branch library is built for
     this target (rules first, :mod:`gapoc.synth.library`; the engine on
     every pattern with ``check_rules``) unless ``library`` is given, built
     with the same options for a set of targets that includes this one.
