@@ -33,9 +33,9 @@ hopeless option but never drop a good one.  ``prune=False`` of
 (``tests/test_assembly_rules.py``) build the dropped ones at max-joints 3 and
 find none accepted.  The search also refuses an option one bare draw shows
 too little mobile (:mod:`gapoc.synth.draw_screen`).  ``--check-rules``
-searches every pattern with no pruning too and counts the options accepted
-there that the pruned search loses (:func:`pruning_disagreements`), as it
-does for mixed assemblies.
+also searches the assemblies of every candidate branch with no pruning and
+counts the options accepted there that the pruned search loses
+(:func:`pruning_disagreements`), as it does for mixed assemblies.
 
 Examples
 --------
@@ -219,4 +219,3 @@ def pruning_disagreements(pruned, unpruned, tasks) -> list:
 
     return lost_options([(k, o) for k, options, _ in unpruned for o in options],
                         [(k, o) for k, options, _ in pruned for o in options], instance)
-

@@ -2,7 +2,7 @@
 
 Building an assembly's generic instance (:func:`gapoc.generic_builder.build_mechanism`:
 draws checked for unstated relations, each leg's numbers confirmed) costs
-about ten times a bare draw of its geometry
+many times a bare draw of its geometry
 (:func:`gapoc.generic_builder.draw_instance`).  Most mixed assemblies the
 intersection rules leave are rigid or too little mobile, and one bare draw
 shows it, exactly, with no genericity check:
@@ -18,8 +18,8 @@ So when the draw's legs keep their ranks and its DOF or platform dimension is
 below the target's dimension, no generic instance reaches it and the
 assembly is refused; any other draw (a leg's rank lower, no draw) refuses
 nothing.  Ranks are exact (integer elimination on the draw's integer twists).
-The check mode (``prune=False`` of :func:`gapoc.synth.mixed_search.evaluate_mixed`)
-builds every option without it.
+The mixed and the symmetric search use it after their intersection rules; their
+check mode (``prune=False``, ``--check-rules``) builds every option without it.
 
 Examples
 --------
@@ -68,7 +68,8 @@ def draw_ranks(mechanism) -> tuple[list[int], int, int]:
 
 
 def mobility_short_of(structure, seed: int, leg_dims, dimension: int) -> bool:
-    """Whether no generic instance of ``structure`` has DOF and platform dimension ≥ ``dimension``.
+    """Whether no generic instance of ``structure`` reaches DOF and platform dimension
+    ``dimension``.
 
     ``leg_dims``: each leg's generic twist rank (its POC dim).  True only when
     one draw (``seed``) proves it; False when it does not (a draw that
