@@ -368,23 +368,29 @@ def _twin_groups(entries):
     return groups
 
 
-def _symmetric_families(entries):
+def _symmetric_families(entries, stays=None):
     """For every symmetric entry, the entries it is a special case of
     (:func:`is_special_case` on legs that are one writing repeated: a writing of the
     special leg with the family's normal word has strictly more leg atoms and at least
-    its assembly atoms), found through an index of the families by normal word."""
+    its assembly atoms), found through an index of the families by normal word.
+
+    ``stays``: ``{id(row): (twin entry, entry that stays)}`` for rows merged into
+    another as its twin by geometry; such a twin is a family too, and the entry that
+    stays in its place is found for it (a special case of one writing is a special
+    case of the chain whatever writing stays)."""
+    stays = stays or {}
     by_word = {}
-    for entry in entries:
+    for entry in list(entries) + [twin for twin, _ in stays.values()]:
         word, leg, assembly = normal_leg(*entry[2][0])
         by_word.setdefault((len(entry[2]), word), []).append(
             (entry, frozenset(leg), frozenset(assembly)))
     families = {}
     for special in entries:
-        found, seen = [], set()
+        found, seen = [], {id(special[0])}
         for word, leg, assembly in orbit(*special[2][0]):
             for family, family_leg, family_assembly in by_word.get((len(special[2]), word), ()):
-                if family is not special and id(family[0]) not in seen \
-                        and family_leg < leg and family_assembly <= assembly:
+                family = stays.get(id(family[0]), (None, family))[1]
+                if id(family[0]) not in seen and family_leg < leg and family_assembly <= assembly:
                     seen.add(id(family[0]))
                     found.append(family)
         families[id(special[0])] = found
@@ -434,10 +440,12 @@ def collapse_rows(pairs):
             texts = [best[0]["variants"], str(twin[0]["structure"]), twin[0]["variants"]]
             best[0]["variants"] = SEPARATOR.join(t for t in texts if t)
             members[id(best[0])].extend(members.pop(id(twin[0])))
+    stays = {id(twin[0]): (twin, best) for best in geometric
+             for twin in same_shape.get(id(best[0]), [])}
     kept = [e for e in kept if id(e[0]) not in merged]
     # symmetric rows through an index by normal word; a family and its mixed special case
     # have the same legs' joints (swaps keep them): compare only rows of one such signature
-    families = _symmetric_families([e for e in kept if not _is_mixed(e[0])])
+    families = _symmetric_families([e for e in kept if not _is_mixed(e[0])], stays)
     for key, found in weaker_shapes.items():
         if key in families:
             seen = {id(f[0]) for f in families[key]}

@@ -301,3 +301,33 @@ def test_no_two_rows_of_a_synthesis_are_comparable_on_their_geometry(target, syn
             assert relate(ga, gb) is None, (a, b, relate(ga, gb))
             compared += 1
     assert compared > 0, by_word.keys()
+
+
+def test_a_special_case_of_a_twin_by_geometry_goes_under_the_row_that_stays():
+    """A row that is a special case, by its labels, of a row that then becomes a twin by
+    geometry of a third (written in another joint order, so the geometry cannot compare it
+    with the first) is listed under the row that stays, not left as a row of its own."""
+    first = _built("Pa.P.R.R|0.1.2.1|0-1|2-3|", [(0, "parallel"), (1, "normal")],
+                   "3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]", seed=1)
+    second = _built("Pa.P.R.R|0.1.2.1|0-1|2-3|", [(0, "normal"), (1, "parallel")],
+                    "3-{-Pa⊥P∥U-}[1⊥d, 2∥d2]", seed=2)
+    # the second's chain, Pa and P swapped, with R3 ⊥ Pa more; of the two above the first
+    # stays (the second is its twin by geometry), and the geometry does not compare the
+    # third with either (another joint word)
+    special = _built("P.Pa.R.R|0.1.2.0|0-1,1-2|2-3|", [(1, "normal"), (0, "parallel")],
+                     "3-{-P⊥Pa⊥U-; 4∥1}[2⊥d, 1∥d2]", seed=3)
+
+    def legs(entry):
+        return mechanism_legs(entry[0]["_patterns"], entry[0]["_assembly"])
+
+    assert is_special_case(legs(second), legs(special))
+    assert not is_special_case(legs(first), legs(special))
+    for order in itertools.permutations([first, second, special]):
+        for entry in order:
+            entry[0]["variants"] = entry[0]["special_cases"] = ""
+        pairs, counts = collapse_rows(list(order))
+        assert len(pairs) == 1, [r["structure"] for r, _ in pairs]
+        kept = pairs[0][0]
+        assert kept is first[0] and kept["variants"] == second[0]["structure"]
+        assert kept["special_cases"] == special[0]["structure"]
+        assert counts["twin_rows"] == 1 and counts["special_cases"] == 1
