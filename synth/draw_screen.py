@@ -39,7 +39,7 @@ from gapoc.generic_builder import draw_instance
 from gapoc.integer_linalg import integer_row
 from gapoc.mechanism import branch_pairs, twist
 
-__all__ = ["DRAW_SALT", "draw_ranks", "mobility_short_of"]
+__all__ = ["DRAW_SALT", "draw_ranks", "mobility_short_of", "option_screen"]
 
 #: the seed salt of the bare draw that screens an option (apart from the instances' salts)
 DRAW_SALT = 1009
@@ -82,3 +82,28 @@ def mobility_short_of(structure, seed: int, leg_dims, dimension: int) -> bool:
     if ranks != list(leg_dims):
         return False
     return freedoms - closure < dimension or sum(ranks) - closure < dimension
+
+
+def option_screen(structure_of, seed_of, leg_dims, dimension: int, before=None, counts=None):
+    """A test of assembly options for the searches: False for an option ``before``
+    refuses (when given) or whose bare draw shows too little motion.
+
+    ``structure_of(option)`` and ``seed_of(option)`` give the draw's structure and
+    seed; ``counts["options_drawn_out"]`` (when given) counts the options the draw
+    refuses.
+
+    >>> from gapoc.notation import parse_structure
+    >>> counts = {"options_drawn_out": 0}
+    >>> test = option_screen(parse_structure, lambda option: 1, [3, 3, 3], 3, counts=counts)
+    >>> test("3-{-R-R-R-}"), test("3-{-R∥R∥R-}[1∥d]"), counts
+    (False, True, {'options_drawn_out': 1})
+    """
+    def allows(option):
+        if before is not None and not before(option):
+            return False
+        short = mobility_short_of(structure_of(option), seed_of(option), leg_dims, dimension)
+        if counts is not None:
+            counts["options_drawn_out"] += short
+        return not short
+
+    return allows

@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 from .assembly import build_mixed_mechanism
 from .branches import instance_seed
-from .draw_screen import DRAW_SALT, mobility_short_of
+from .draw_screen import DRAW_SALT, option_screen
 from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_leg_sets, mixed_structure_value,
                     named_classes)
 from .parallel import chunked
@@ -91,12 +91,9 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
     counts["options_drawn_out"] = 0
     leg_dims = [numbers[0] for numbers in expected]
 
-    def allows(option):
-        short = mobility_short_of(mixed_structure_value(patterns, option),
-                                  _mixed_seed(keys, option, DRAW_SALT), leg_dims, a + b)
-        counts["options_drawn_out"] += short
-        return not short
-
+    allows = option_screen(lambda option: mixed_structure_value(patterns, option),
+                           lambda option: _mixed_seed(keys, option, DRAW_SALT),
+                           leg_dims, a + b, counts=counts)
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle,
                                               allows=allows if prune and draws else None)
     counts["options_evaluated"] = evaluated

@@ -235,8 +235,12 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
 
         allows = AssemblyScreen(pattern, expected, n, a, b, seed=key).allows
         if expected is not None:
-            allows = _and_not_short(allows, lambda o: structure_value(pattern, n, o),
-                                    key, [expected[0]] * n, a + b)
+            from .draw_screen import DRAW_SALT, option_screen
+
+            seed = instance_seed(key, DRAW_SALT)
+            allows = option_screen(lambda option: structure_value(pattern, n, option),
+                                   lambda option: seed, [expected[0]] * n, a + b,
+                                   before=allows)
 
     def build(option):
         return lambda salt: build_parallel_mechanism(pattern, n, option,
@@ -245,15 +249,6 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle,
                                               allows)
     return key, accepted, evaluated
-
-
-def _and_not_short(allows, structure_of, key, leg_dims, dimension):
-    """``allows`` and, for the options it lets through, no bare draw too little mobile."""
-    from .draw_screen import DRAW_SALT, mobility_short_of
-
-    seed = instance_seed(key, DRAW_SALT)
-    return lambda option: allows(option) and not mobility_short_of(
-        structure_of(option), seed, leg_dims, dimension)
 
 
 def ordered_options(pattern, a: int) -> list:
