@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
 from .exact import add, cross, scale, sub
+from .integer_linalg import integer_row
 
 __all__ = [
     "JOINT_TYPES",
@@ -29,6 +30,8 @@ __all__ = [
     "Pair",
     "pairs_of",
     "twist",
+    "integer_twist",
+    "whole",
     "branch_pairs",
     "direction_names",
 ]
@@ -189,3 +192,44 @@ def direction_names(mechanism: Mechanism, branch_pairs_list=None, directions=Non
             label = joint.name if joint.type == "C" else pair.label
             names.append((label, pair.kind, vector))
     return names
+
+
+def whole(vector) -> list[int] | None:
+    """``vector`` as ints when every entry is a whole number (int or Fraction), else None.
+
+    >>> whole((Fraction(3), -2, Fraction(0))), whole((Fraction(1, 2), 0, 0))
+    ([3, -2, 0], None)
+    """
+    out = []
+    for x in vector:
+        if type(x) is int:
+            out.append(x)
+        elif type(x) is Fraction and x.denominator == 1:
+            out.append(x.numerator)
+        else:
+            return None
+    return out
+
+
+def integer_twist(pair: Pair, reference_point) -> list[int]:
+    """``integer_row(twist(pair, reference_point))``: the joint vector as a row of ints
+    (a positive multiple of it), computed on ints when the geometry is whole, as a
+    generic instance's is (the same row, with no Fraction arithmetic).
+
+    >>> r = pairs_of(Joint("R", "R1", axis=(0, 0, 2), point=(1, 0, 0)))[0]
+    >>> integer_twist(r, (0, 0, 0)) == integer_row(twist(r, (0, 0, 0))) == [0, 0, 2, 0, -2, 0]
+    True
+    """
+    d = whole(pair.direction)
+    if d is not None:
+        if pair.kind == "P":
+            return [0, 0, 0] + d
+        if pair.kind == "Pa":
+            c = whole(pair.crank)
+            if c is not None:
+                return [0, 0, 0] + list(cross(d, c))
+        elif pair.kind == "R":
+            p, o = whole(pair.point), whole(reference_point)
+            if p is not None and o is not None:
+                return d + list(cross((p[0] - o[0], p[1] - o[1], p[2] - o[2]), d))
+    return integer_row(twist(pair, reference_point))

@@ -22,8 +22,7 @@ import zlib
 from dataclasses import dataclass
 
 from gapoc.exact import cross, integer_rank, is_zero, sub
-from gapoc.integer_linalg import integer_row
-from gapoc.mechanism import branch_pairs, twist
+from gapoc.mechanism import branch_pairs, integer_twist, twist, whole
 
 from .instances import build_branch, relations_broken_by_float_motion
 from .patterns import parse_key
@@ -63,32 +62,35 @@ def instance_seed(key: str, salt: int = 0) -> int:
 
 def generic_reference_point(branches, start: int = 1) -> tuple[int, int, int]:
     """An integer point on no joint axis of the given branches."""
-    pairs = [p for b in branches for p in branch_pairs(b)]
+    lines = [(whole(p.point), whole(p.direction), p) for b in branches
+             for p in branch_pairs(b) if p.point is not None]
     for k in range(start, start + 200):
         candidate = (7 * k + 3, -5 * k - 2, 11 * k + 1)
-        if not any(p.point is not None and is_zero(cross(sub(candidate, p.point), p.direction))
-                   for p in pairs):
+        if not any(_on_line(candidate, *line) for line in lines):
             return candidate
     raise AssertionError("no generic reference point")  # unreachable: finitely many lines
 
 
-def _integer_rows(twists):
-    # each rational twist times the lcm of its denominators (no Fraction built per entry)
-    return [integer_row(t) for t in twists]
+def _on_line(point, line_point, direction, pair) -> bool:
+    """Whether ``point`` (ints) is on the line of ``pair`` (ints when whole, else None)."""
+    if line_point is None or direction is None:
+        return is_zero(cross(sub(point, pair.point), pair.direction))
+    gap = (point[0] - line_point[0], point[1] - line_point[1], point[2] - line_point[2])
+    return is_zero(cross(gap, direction))
 
 
 def branch_numbers(branch) -> tuple[int, int, int, int]:
     """Exact (dim, rotations, translations, translation_span) of a branch at a generic o′."""
     pairs = branch_pairs(branch)
     o = generic_reference_point([branch])
-    rows = _integer_rows([twist(p, o) for p in pairs])
+    rows = [integer_twist(p, o) for p in pairs]
     dim = integer_rank(rows)
     rotations = integer_rank([r[:3] for r in rows])
     # translation_span is the one number o′ can lower (on a special line or plane):
     # read it at a second point and keep the larger
     other = generic_reference_point([branch], start=37)
     span = max(integer_rank([r[3:] for r in rows]),
-               integer_rank([r[3:] for r in _integer_rows([twist(p, other) for p in pairs])]))
+               integer_rank([integer_twist(p, other)[3:] for p in pairs]))
     return dim, rotations, dim - rotations, span
 
 

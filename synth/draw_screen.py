@@ -36,8 +36,7 @@ from __future__ import annotations
 
 from gapoc.exact import integer_rank
 from gapoc.generic_builder import draw_instance
-from gapoc.integer_linalg import integer_row
-from gapoc.mechanism import branch_pairs, twist
+from gapoc.mechanism import branch_pairs, integer_twist
 
 __all__ = ["DRAW_SALT", "draw_ranks", "mobility_short_of", "option_screen"]
 
@@ -58,7 +57,7 @@ def draw_ranks(mechanism) -> tuple[list[int], int, int]:
     >>> draw_ranks(draw_instance(parse_structure("2-{-P-P-}"), seed=1))
     ([2, 2], 3, 4)
     """
-    legs = [[integer_row(twist(p, _ORIGIN)) for p in branch_pairs(b)]
+    legs = [[integer_twist(p, _ORIGIN) for p in branch_pairs(b)]
             for b in mechanism.branches]
     blocks = len(legs) - 1
     rows = [t * blocks for t in legs[0]]

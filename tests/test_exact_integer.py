@@ -238,3 +238,24 @@ def test_batch_rank_sees_a_rank_that_drops_modulo_a_prime():
 def test_batch_rank_refuses_what_it_cannot_certify(matrices):
     with pytest.raises(ValueError):
         modular_rank.batch_rank(matrices)
+
+
+def test_integer_twist_is_the_fraction_twist_made_integer():
+    """The ints-only joint vectors (:func:`gapoc.mechanism.integer_twist`) are the rows
+    :func:`~gapoc.integer_linalg.integer_row` makes of the Fraction twists, on whole and
+    on rational geometry, every joint type, at whole and rational reference points."""
+    from gapoc.generic_builder import build_mechanism
+    from gapoc.mechanism import Joint, branch_pairs, integer_twist, pairs_of, twist
+
+    checked = 0
+    for text in ("3-{-R-P-R-}", "3-{-P-Pa-U-}", "2-{-C-S-}", "2-{-H-R∥R-}", "3-{-R-R-R-R-}"):
+        mechanism = build_mechanism(text, seed=3)
+        for point in ((5, -2, 7), (Fraction(1, 3), 0, 2)):
+            for branch in mechanism.branches:
+                for pair in branch_pairs(branch):
+                    assert integer_twist(pair, point) == integer_linalg.integer_row(twist(pair, point))
+                    checked += 1
+    rational = pairs_of(Joint("R", "R1", axis=(Fraction(1, 2), 0, 1), point=(0, Fraction(2, 3), 1)))
+    assert integer_twist(rational[0], (1, 1, 1)) == \
+        integer_linalg.integer_row(twist(rational[0], (1, 1, 1)))
+    assert checked > 50
