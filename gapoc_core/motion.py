@@ -42,6 +42,7 @@ from .exact import add, dot, scale, sub
 from .floating import RANK_TOLERANCE
 
 __all__ = [
+    "cross_rows",
     "cayley_rotation",
     "move_serial_exactly",
     "FloatPose",
@@ -221,6 +222,19 @@ def _cross(a, b):
     a0, a1, a2 = a.tolist()
     b0, b1, b2 = b.tolist()
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def cross_rows(a, b):
+    """``np.cross(a, b)`` of 3-vectors or rows of them (broadcast), the same products and
+    differences, without its overhead (``moveaxis`` on every call).
+
+    >>> rows, b = np.array([[0.3, -1.7, 2.9], [1.0, 2.0, 3.0]]), np.array([1.1, 0.25, -4.0])
+    >>> bool(np.array_equal(cross_rows(rows, b), np.cross(rows, b)))
+    True
+    """
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def _rodrigues(axis, angle):

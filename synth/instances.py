@@ -199,7 +199,7 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
     import numpy as np
 
     from gapoc.floating import RANK_TOLERANCE
-    from gapoc.motion import FloatPose, float_pose, pose_twists
+    from gapoc.motion import FloatPose, cross_rows, float_pose, pose_twists
 
     pairs = branch_pairs(branch)
     size = 1.0 + max((max(abs(float(x)) for x in p.point) for p in pairs if p.point is not None),
@@ -218,7 +218,7 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
         directions /= np.linalg.norm(directions, axis=1)[:, None]
         for c, axes in members.items():
             if len(axes) > 1:
-                crossed = np.cross(directions[axes[1:]], directions[axes[0]])
+                crossed = cross_rows(directions[axes[1:]], directions[axes[0]])
                 if np.max(np.abs(crossed)) > RANK_TOLERANCE:
                     broken.add(("parallel", c))
         for a, b in sorted(pattern.perpendicular):
@@ -228,9 +228,9 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
         for index, group in enumerate(pattern.concurrent):
             p1, p2 = current[group[0]][2], current[group[1]][2]
             s1, s2 = directions[group[0]], directions[group[1]]
-            n = np.cross(s1, s2)
-            centre = p1 + (np.cross(p2 - p1, s2) @ n) / (n @ n) * s1
+            n = cross_rows(s1, s2)
+            centre = p1 + (cross_rows(p2 - p1, s2) @ n) / (n @ n) * s1
             offsets = centre - np.array([current[a][2] for a in group])
-            if np.max(np.abs(np.cross(offsets, directions[list(group)]))) > RANK_TOLERANCE:
+            if np.max(np.abs(cross_rows(offsets, directions[list(group)]))) > RANK_TOLERANCE:
                 broken.add(("concurrent", index))
     return frozenset(broken)

@@ -233,3 +233,17 @@ def test_projection_onto_closure_returns_to_the_loops(load_example):
     from dataclasses import replace
     closed = replace(pose, angles=tuple(np.split(flat, sizes)))
     assert np.linalg.norm(closure_residual(closed)) == pytest.approx(residual, abs=1e-15)
+
+
+def test_cross_rows_is_np_cross_bit_for_bit():
+    """The float decisions that use :func:`gapoc.motion.cross_rows` get np.cross's very
+    numbers: one vector, rows against one vector, rows against rows."""
+    import numpy as np
+
+    from gapoc.motion import cross_rows
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        rows, others, one = rng.normal(size=(5, 3)), rng.normal(size=(5, 3)), rng.normal(size=3)
+        for a, b in ((one, rows[0]), (rows, one), (one, rows), (rows, others)):
+            assert np.array_equal(cross_rows(a, b), np.cross(a, b))
