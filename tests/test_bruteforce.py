@@ -242,10 +242,13 @@ def test_a_first_order_remainder_is_told_from_a_real_direction_at_two_lengths():
     assert local_motion.local_dof(drawn, seed=0) == (2, 3)
 
 
-def test_the_local_motion_examples_run():
+def test_the_local_motion_and_mixed_check_examples_run():
     import doctest
 
+    import confirm_mixed
+
     assert doctest.testmod(local_motion).failed == 0
+    assert doctest.testmod(confirm_mixed).failed == 0
 
 
 @pytest.fixture(scope="module")
@@ -364,3 +367,39 @@ def test_the_synthesiser_against_the_brute_force_at_four_joints(target, tmp_path
         expected["gapoc_not_confirmed"]
     assert counts["gapoc_not_brute_valid_one_direction"] == \
         expected["gapoc_not_brute_valid_one_direction"]
+
+
+def test_the_check_of_mixed_rows_confirms_a_right_one_and_refuses_a_wrong_one(tmp_path):
+    """``confirm_mixed`` judges each mixed row of a catalogue on its own instance: a 2T1R
+    row is confirmed, a row whose legs move as 3T1R is refused, a symmetric row is left
+    out, a Pa leg is outside; the exit status says whether every row inside is confirmed."""
+    import confirm_mixed
+
+    from gapoc.mechanism_file import mechanism_to_dict
+    from gapoc.notation import build_mechanism
+
+    right = "2-{-P-P-P-R-; 4∥1, 1∥d}+{-P-P-R-R-; 3∥1, 4∥2, 2∥d}"
+    wrong = "2-{-P-P-P-R-; 4∥1, 1∥d}+{-P-P-P-R-; 4∥2, 2∥d}"      # all R ∥ d: 3T1R
+    rows = [("2T1R-0001", right, "x"), ("2T1R-0002", wrong, "x"),
+            ("2T1R-0003", "3-{-P-P-R∥R-; 3⊥1}[3∥d]", ""), ("2T1R-0004", "3-{-P-Pa-R-}", "x")]
+    (tmp_path / "mechanisms").mkdir()
+    with open(tmp_path / "catalogue.csv", "w", encoding="utf-8", newline="") as handle:
+        writer = csv.DictWriter(handle, ["id", "structure", "type", "status", "leg_classes",
+                                         "mechanism_file"])
+        writer.writeheader()
+        for ident, structure, classes in rows:
+            path = f"mechanisms/{ident}.json"
+            document = mechanism_to_dict(build_mechanism(structure, seed=1))
+            (tmp_path / path).write_text(json.dumps(document), encoding="utf-8")
+            writer.writerow({"id": ident, "structure": structure, "type": "2T1R",
+                             "status": "accepted", "leg_classes": classes,
+                             "mechanism_file": path})
+    out = tmp_path / "verdicts.json"
+    status = confirm_mixed.main(["--catalogue", str(tmp_path), "--target", "2T1R",
+                                 "--json", str(out)])
+    verdicts = {v["id"]: v for v in json.loads(out.read_text(encoding="utf-8"))}
+    assert sorted(verdicts) == ["2T1R-0001", "2T1R-0002", "2T1R-0004"]
+    assert verdicts["2T1R-0001"]["check"] == "confirmed"
+    assert verdicts["2T1R-0002"]["check"].startswith("3T1R")
+    assert verdicts["2T1R-0004"]["outside"] and not verdicts["2T1R-0004"]["check"]
+    assert status == 1
