@@ -174,8 +174,10 @@ class FloatPose:
     """A parallel mechanism in unit-scale float coordinates, o′ at the origin.
 
     ``home`` holds, per branch, the pairs at the pose of the file as tuples
-    ``(kind, direction, point_or_crank, pitch)``; ``angles`` the joint
-    variables reached (one array per branch, zero at the file's pose).
+    ``(kind, direction, point_or_crank, pitch, turn)`` (``turn``: the matrices
+    ``K`` and ``K²`` of the axis for the Rodrigues formula, made once; None for
+    a P); ``angles`` the joint variables reached (one array per branch, zero
+    at the file's pose).
     """
 
     home: tuple
@@ -202,7 +204,8 @@ def float_pose(branches_pairs, reference_point, scale_length: float) -> FloatPos
                 extra = None
             else:
                 extra = (np.array([float(x) for x in pair.point]) - origin) / scale_length
-            entries.append((pair.kind, direction, extra, float(pair.pitch) / scale_length))
+            turn = None if pair.kind == "P" else _axis_matrices(direction)
+            entries.append((pair.kind, direction, extra, float(pair.pitch) / scale_length, turn))
         home.append(tuple(entries))
     angles = tuple(np.zeros(len(b)) for b in home)
     return FloatPose(tuple(home), angles, scale_length)
@@ -237,28 +240,34 @@ def cross_rows(a, b):
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
-def _rodrigues(axis, angle):
+def _axis_matrices(axis):
+    """``(K, K²)`` of a unit axis: the Rodrigues rotation by θ is ``I + sin θ K + (1 − cos θ) K²``."""
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return _EYE3 + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    return k, k @ k
+
+
+def _rodrigues(turn, angle):
+    k, kk = turn
+    return _EYE3 + np.sin(angle) * k + (1 - np.cos(angle)) * kk
 
 
 def _branch_state(entries, angles):
     """Twists (ω, v at the moving o′) of one branch and its platform motion."""
     rot, trans = _EYE3, np.zeros(3)
     current = []
-    for (kind, direction, extra, pitch), angle in zip(entries, angles):
+    for (kind, direction, extra, pitch, turn), angle in zip(entries, angles):
         d = rot @ direction
         if kind == "P":
             current.append((kind, d, None, 0.0))
             own_r, own_t = _EYE3, angle * direction
         elif kind == "Pa":
-            turned = _rodrigues(direction, angle) @ extra
+            turned = _rodrigues(turn, angle) @ extra
             current.append((kind, d, rot @ turned, 0.0))
             own_r, own_t = _EYE3, turned - extra
         else:
             p = rot @ extra + trans
             current.append((kind, d, p, pitch))
-            own_r = _rodrigues(direction, angle)
+            own_r = _rodrigues(turn, angle)
             own_t = extra - own_r @ extra + (pitch * angle * direction if kind == "H" else 0)
         # new motion = previous ∘ own (own is expressed at home coordinates)
         trans = rot @ own_t + trans
@@ -267,15 +276,16 @@ def _branch_state(entries, angles):
 
 
 def _twists(current, origin):
-    rows = []
-    for kind, d, extra, pitch in current:
+    rows = np.zeros((len(current), 6))
+    for row, (kind, d, extra, pitch) in zip(rows, current):
         if kind == "P":
-            rows.append(np.concatenate([np.zeros(3), d]))
+            row[3:] = d
         elif kind == "Pa":
-            rows.append(np.concatenate([np.zeros(3), _cross(d, extra)]))
+            row[3:] = _cross(d, extra)
         else:
-            rows.append(np.concatenate([d, _cross(extra - origin, d) + pitch * d]))
-    return np.array(rows).reshape(-1, 6)
+            row[:3] = d
+            row[3:] = _cross(extra - origin, d) + pitch * d
+    return rows
 
 
 def pose_twists(pose: FloatPose):
