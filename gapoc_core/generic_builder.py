@@ -1,14 +1,12 @@
 """Generic instances of structures: exact rational geometry, checked exactly.
 
-:func:`build_mechanism` draws the directions and points of a
-:class:`~gapoc.structure.Structure` and keeps a draw only when no relation
-holds that was not stated (:func:`gapoc.genericity.unstated_relations`, the
-one genericity check, measured on the built mechanism); relations the stated
-ones force (every one of :data:`_EVIDENCE` independent draws shows them, up to
-what each draw's own relations imply) are accepted and named in the
-mechanism's ``notes``.  It is the one generic-instance builder: the
-synthesiser builds its branches and mechanisms with it too.  The module
-docstring of :mod:`gapoc.notation` says what "generic" covers.
+:func:`build_mechanism` draws the directions and points of a :class:`~gapoc.structure.Structure`
+and keeps a draw only when no relation holds that was not stated
+(:func:`gapoc.genericity.unstated_relations`, the one genericity check, measured on the built
+mechanism); relations the stated ones force (every one of :data:`_EVIDENCE` independent draws
+shows them, up to what each draw's own relations imply) are accepted and named in the
+mechanism's ``notes``.  It is the one generic-instance builder: the synthesiser builds its
+branches and mechanisms with it too.  :mod:`gapoc.notation` says what "generic" covers.
 
 Examples
 --------
@@ -423,16 +421,17 @@ def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None
     return replace(mechanism, notes=_implied_note(plan, mechanism, found))
 
 
-def draw_instance(structure: Structure, seed: int = 0) -> Mechanism | None:
-    """One draw of ``structure``'s geometry with no genericity check: for screens.
+def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Mechanism | None:
+    """One draw of ``structure``'s geometry, for screens: no redraws, no numbers checked.
 
-    The stated relations hold exactly; unstated ones may hold too, so the
-    draw is special at worst: each of its ranks (a leg's twists, the loop's
-    closure) can only be lower than a generic instance's.  None when the
-    relations cannot all hold (or the first direction order gets stuck).
+    The stated relations hold exactly; with ``clean``, no other relation of the
+    vocabulary may (the genericity check on this one draw): one can put the draw on
+    another component of the stated relations, with higher ranks than a generic
+    instance's (``[2∥d2, 1⊥d]`` with d ∥ d2 frees the pivots d × d2 fixes).  A clean
+    draw's ranks (a leg's twists, the closure) are at most a generic instance's.  None
+    when the relations cannot all hold, the first order gets stuck, or not clean.
 
-    >>> m = draw_instance(parse_structure("R-R; 1⊥2"), seed=2)
-    >>> a, b = (j.axis for j in m.branches[0].joints)
+    >>> a, b = (j.axis for j in draw_instance(parse_structure("R-R; 1⊥2"), 2).branches[0].joints)
     >>> sum(x * y for x, y in zip(a, b))
     Fraction(0, 1)
     """
@@ -445,8 +444,10 @@ def draw_instance(structure: Structure, seed: int = 0) -> Mechanism | None:
     directions, cranks, problem = _draw_directions(plan, _direction_order(plan), rng)
     if problem is not None:
         return None
-    return _mechanism(plan, directions, cranks, *_draw_positions(plan, directions, rng),
-                      pitches, "draw")
+    geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
+    mechanism, found = _accidental(plan, geometry, pitches) if clean else \
+        (_mechanism(plan, *geometry, pitches, "draw"), None)
+    return None if found else mechanism
 
 
 class _Geometry(NamedTuple):

@@ -99,3 +99,47 @@ def test_a_draw_that_cannot_be_made_proves_nothing():
     impossible = parse_structure("R-R-R-R; 1⊥2, 1⊥3, 2⊥3, 4⊥1, 4⊥2, 4⊥3")
     assert draw_instance(impossible) is None
     assert not mobility_short_of(impossible, 0, [4], 1)
+
+
+#: two named directions whose relations fix the Pa pivots (⊥ d and ⊥ the R2 ∥ d2: ∥ d × d2)
+TWO_NAMES = "3-{-Pa⊥R-R-P-; 4∥2}[2∥d2, 1⊥d, 2@o]"
+
+
+def test_a_draw_on_another_component_proves_nothing():
+    """With d ∥ d2 (a relation nobody stated) the pivots are free in a plane and the
+    loops close with rank 10: DOF 2, where a generic instance (d ∦ d2, the pivots
+    parallel) has DOF 3, a 2T1R.  Such a raw draw would refuse a good assembly; the
+    screen's draws are clean (no unstated relation), so it refuses nothing here (every
+    draw shows the forced parallel pivots, which one draw cannot tell from an accident:
+    none is clean), and a clean draw would never move less."""
+    from gapoc.generic_builder import build_mechanism
+
+    structure = parse_structure(TWO_NAMES)
+    engine = mechanism_numbers(build_mechanism(structure, seed=1))
+    assert (engine["dof"], engine["dim"]) == (3, 3)
+    raw = [draw_ranks(m) for m in (draw_instance(structure, s, clean=False) for s in range(8))
+           if m is not None]
+    assert any(ranks == [4, 4, 4] and freedoms - closure == 2
+               for ranks, closure, freedoms in raw)            # the trap the check avoids
+    for seed in range(8):
+        draw = draw_instance(structure, seed)
+        if draw is not None:
+            ranks, closure, freedoms = draw_ranks(draw)
+            assert freedoms - closure >= 3 and sum(ranks) - closure >= 3
+        assert not mobility_short_of(structure, seed, [4, 4, 4], 3)
+
+
+@pytest.mark.slow
+def test_the_pruned_search_keeps_the_option_of_two_names():
+    """The symmetric search of the key with and without its screens accepts the same
+    options (before the clean draw, the pruned one lost ``[2∥d2, 1⊥d, 2@o]`` and kept a
+    stronger option in its place)."""
+    from gapoc.synth.assembly import structure_value
+    from gapoc.synth.branches import branch_record
+    from gapoc.synth.search import AssemblyTask, evaluate_assemblies
+
+    key = "Pa.R.R.P|0.1.2.1|0-1||"
+    task = AssemblyTask(key, 2, 1, 3, False, branch_record(key).numbers)
+    pruned = evaluate_assemblies(task)[1]
+    assert pruned == evaluate_assemblies(task._replace(prune=False))[1]
+    assert TWO_NAMES in [str(structure_value(parse_key(key), 3, o)) for o in pruned]
