@@ -1,23 +1,25 @@
 """One exact draw that rules out an assembly with too little motion, before it is built.
 
 Building an assembly's generic instance (:func:`gapoc.generic_builder.build_mechanism`:
-draws checked for unstated relations, each leg's numbers confirmed) costs
-many times a bare draw of its geometry
-(:func:`gapoc.generic_builder.draw_instance`).  Most mixed assemblies the
-intersection rules leave are rigid or too little mobile, and one bare draw
-shows it, exactly, with no genericity check:
+redraws until no relation is unstated, each leg's numbers confirmed) costs many
+times one bare draw of its geometry (:func:`gapoc.generic_builder.draw_instance`:
+one draw, kept only when it is clean, with no relation of the vocabulary beyond
+the stated ones).  Most mixed assemblies the intersection rules leave are rigid
+or too little mobile, and one clean draw shows it, exactly:
 
-* a draw satisfies the stated relations, so it is an instance of the
-  assembly, generic or special;
-* at a special instance every rank can only be lower than at a generic one;
+* a clean draw is generic for the vocabulary: each of its ranks (a leg's twists,
+  the loops' closure) is at most a generic instance's.  A draw that only
+  satisfies the stated relations is not enough: they can have two components,
+  and a draw on the other one can move less (``3-{-Pa⊥R-R-P-; 4∥2}[2∥d2, 1⊥d,
+  2@o]`` with d ∥ d2 frees the pivots d × d2 fixes: DOF 2 against the generic 3);
 * with each leg's twist rank at its generic value ``dim V_i`` (checked), the
   platform's motion has ``dim ∩ V_i = Σ dim V_i − rank(closure)`` and the DOF
   is ``Σ f_i − rank(closure)``: both can only be higher than generic.
 
 So when the draw's legs keep their ranks and its DOF or platform dimension is
 below the target's dimension, no generic instance reaches it and the
-assembly is refused; any other draw (a leg's rank lower, no draw) refuses
-nothing.  Ranks are exact (integer elimination on the draw's integer twists).
+assembly is refused; any other draw (not clean, a leg's rank lower, no draw)
+refuses nothing.  Ranks are exact (integer elimination on the draw's integer twists).
 The mixed and the symmetric search use it after their intersection rules; their
 check mode (``prune=False``, ``--check-rules``) builds every option without it.
 
