@@ -62,21 +62,14 @@ def instance_seed(key: str, salt: int = 0) -> int:
 
 def generic_reference_point(branches, start: int = 1) -> tuple[int, int, int]:
     """An integer point on no joint axis of the given branches."""
-    lines = [(whole(p.point), whole(p.direction), p) for b in branches
-             for p in branch_pairs(b) if p.point is not None]
+    # the lines on ints where the geometry is whole (a generic instance's is): no Fractions
+    lines = [(whole(p.point) or p.point, whole(p.direction) or p.direction)
+             for b in branches for p in branch_pairs(b) if p.point is not None]
     for k in range(start, start + 200):
         candidate = (7 * k + 3, -5 * k - 2, 11 * k + 1)
-        if not any(_on_line(candidate, *line) for line in lines):
+        if not any(is_zero(cross(sub(candidate, point), direction)) for point, direction in lines):
             return candidate
     raise AssertionError("no generic reference point")  # unreachable: finitely many lines
-
-
-def _on_line(point, line_point, direction, pair) -> bool:
-    """Whether ``point`` (ints) is on the line of ``pair`` (ints when whole, else None)."""
-    if line_point is None or direction is None:
-        return is_zero(cross(sub(point, pair.point), pair.direction))
-    gap = (point[0] - line_point[0], point[1] - line_point[1], point[2] - line_point[2])
-    return is_zero(cross(gap, direction))
 
 
 def branch_numbers(branch) -> tuple[int, int, int, int]:
