@@ -3,8 +3,10 @@
 The page is self-contained and works offline (its style and script are
 inline, nothing is loaded from the network); each row's sketch is the file
 ``sketches/<id>.svg``, loaded by the script as its row comes near the view
-(an ``IntersectionObserver``: the browser's own ``loading=lazy`` is not
-honoured everywhere, and loading 1 200 drawings at once takes a minute).  It shows
+(the rows in or near the first view at once, the others through an
+``IntersectionObserver``, whose first call the browser may put off: the
+browser's own ``loading=lazy`` is not honoured everywhere, and loading
+1 200 drawings at once takes a minute).  It shows
 
 * a summary: the counts of every synthesis stage, rows per family and per
   leg length;
@@ -165,9 +167,11 @@ const show=i=>{if(!i.getAttribute('src'))i.src=i.dataset.src;};
 const io=!state.eager&&'IntersectionObserver' in window?new IntersectionObserver(es=>{
   for(const e of es)if(e.isIntersecting){show(e.target);io.unobserve(e.target);}},
   {rootMargin:'1500px'}):null;
+const near=i=>{const b=i.getBoundingClientRect();
+  return b.height>0&&b.top<innerHeight+1500&&b.bottom>-1500;};
 rows.forEach(r=>{const i=r.querySelector('img');if(!i)return;
   i.addEventListener('load',()=>{i.dataset.drawn=i.naturalWidth;});
-  if(io)io.observe(i);else show(i);});
+  if(io&&!near(i))io.observe(i);else show(i);});
 document.body.dataset.renderMs=Math.round(performance.now()-t0);
 document.body.dataset.ready='1';
 })();
