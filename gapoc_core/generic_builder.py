@@ -22,11 +22,11 @@ import math
 import random
 from dataclasses import replace
 from fractions import Fraction
-from itertools import combinations
 from typing import NamedTuple
 
+from .direction_draw import cross, direction_order, draw_directions
 from .errors import NotationError
-from .exact import null_space, primitive
+from .exact import null_space
 from .mechanism import Branch, Joint, Mechanism
 from .notation_parser import parse_structure
 from .notation_printer import format_structure
@@ -37,8 +37,6 @@ __all__ = ["build_mechanism", "draw_instance"]
 
 #: draws of the whole geometry before giving up on a generic instance
 _ATTEMPTS = 60
-#: draws of one direction before keeping one that has an accidental relation
-_LOCAL_TRIES = 12
 #: draws that must all show a direction relation before it is taken as implied
 _EVIDENCE = 4
 #: direction orders tried at most, draws per order, and orders compared when
@@ -46,163 +44,7 @@ _EVIDENCE = 4
 _ORDERS = 8
 _DRAWS_PER_ORDER = 10
 _ORDERS_WHEN_FORCED = 3
-_DIRECTION_BOUND = 5
 _POSITION_BOUND = 9
-
-
-def _random_vector(basis, rng, bound):
-    """A non-zero random integer combination of ``basis`` (integer vectors), primitive."""
-    while True:
-        coefficients = [rng.randint(-bound, bound) for _ in basis]
-        v = tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3))
-        if any(v):
-            return primitive(v)
-
-
-def _normal_basis(rows):
-    """An integer basis of the directions ⊥ every row (integer vectors): exact, no division.
-
-    >>> _normal_basis([(0, 0, 2)])
-    ((0, 1, 0), (1, 0, 0))
-    >>> _normal_basis([(1, 0, 0), (0, 1, 0), (0, 0, 1)])
-    ()
-    """
-    independent = []
-    for r in rows:
-        if not any(r):
-            continue
-        if not independent or (len(independent) == 1 and any(_cross(independent[0], r))):
-            independent.append(r)
-        elif len(independent) == 2 and _det(independent[0], independent[1], r):
-            return ()
-    if not independent:
-        return _IDENTITY
-    if len(independent) == 2:
-        return (primitive(_cross(*independent)),)
-    normals = [_cross(independent[0], e) for e in _IDENTITY]
-    normals = [primitive(n) for n in normals if any(n)]
-    second = next(n for n in normals[1:] if any(_cross(normals[0], n)))
-    return (normals[0], second)
-
-
-_IDENTITY = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
-
-
-# integer vector helpers: every drawn direction and point is integral
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _det(a, b, c):
-    return _dot(a, _cross(b, c))
-
-
-def _direction_entities(plan):
-    """Direction-bearing entities to verify: real groups and Pa cranks, with their ⊥ sets."""
-    resolved = plan.resolved
-    neighbours = {r: set() for r in resolved.groups}
-    for pair in resolved.perpendicular:
-        a, b = tuple(pair)
-        neighbours[a].add(b)
-        neighbours[b].add(a)
-    cranks = []
-    for b, pattern in enumerate(plan.structure.branches):
-        axis = 0
-        for j, letter in enumerate(pattern.joints):
-            axis += JOINT_AXES[letter]
-            if letter == "Pa":
-                key = ("crank", b, j)
-                pivot = resolved.direction[("a", b, axis)]
-                neighbours[key] = {pivot}
-                cranks.append((key, pivot))
-    return neighbours, cranks
-
-
-def _fits(key, vector, drawn, neighbours, virtual):
-    """Does ``vector`` for ``key`` have no accidental relation with the directions drawn?"""
-    if key in virtual:
-        return True
-    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
-    for k, v in others:
-        if not any(_cross(vector, v)):
-            return False
-        if _dot(vector, v) == 0 and k not in neighbours[key] and key not in neighbours[k]:
-            return False
-    for (k1, v1), (k2, v2) in combinations(others, 2):
-        if _det(vector, v1, v2) == 0 and not (neighbours[key] & neighbours[k1] & neighbours[k2]):
-            return False
-    return True
-
-
-def _direction_order(plan, rng=None, named_first=False):
-    """The order to draw parallel groups in: maximum-cardinality search.
-
-    Next is the group with the most ⊥ neighbours drawn already; among those,
-    groups of axes before named directions (a named direction is only a
-    carrier of conditions, best fitted to the axes), then the most ⊥
-    neighbours in all, then the least key.  With ``rng`` every tie after the
-    first rule is broken at random instead.  Drawing a group right after
-    what it must be ⊥ to keeps the instance as general as the relations
-    allow: in ``3-{-R⊥P-S-}[1⊥d]`` d comes second and the other R axes stay
-    free in its normal plane.  ``named_first`` draws the named directions
-    first, then the groups with the most ⊥ neighbours: in
-    ``3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]`` every P is ⊥ d and ⊥ d2, and drawing the P's
-    before d2 would leave d2 no choice but d.
-    """
-    neighbours, _ = _direction_entities(plan)
-    roots = sorted(plan.resolved.groups)
-    rank = {r: i for i, r in enumerate(roots)}
-    if rng is not None:
-        tie = {r: rng.random() for r in roots}
-
-        def priority(r):
-            return (drawn[r], tie[r])
-    else:
-        def priority(r):
-            if named_first:     # named directions, then the groups with most ⊥ neighbours
-                return (r in plan.virtual, len(neighbours[r]), -rank[r])
-            return (drawn[r], r not in plan.virtual, len(neighbours[r]), -rank[r])
-    drawn = {r: 0 for r in roots}
-    order, remaining = [], set(roots)
-    while remaining:
-        pick = max(remaining, key=priority)
-        remaining.discard(pick)
-        order.append(pick)
-        for n in neighbours[pick]:
-            if n in drawn:
-                drawn[n] += 1
-    return tuple(order)
-
-
-def _draw_directions(plan, order, rng):
-    neighbours, cranks = _direction_entities(plan)
-    drawn = {}
-    for root in order:
-        rows = [drawn[n] for n in neighbours[root] if n in drawn]
-        basis = _normal_basis(rows)
-        if not basis:
-            return None, None, ("the perpendicular relations cannot all hold in space "
-                                f"(nothing is left for {plan.name(root)})")
-        candidate = None
-        for _ in range(_LOCAL_TRIES):
-            candidate = _random_vector(basis, rng, _DIRECTION_BOUND)
-            if _fits(root, candidate, drawn, neighbours, plan.virtual):
-                break
-        drawn[root] = candidate
-    crank_vectors = {}
-    for key, pivot in cranks:
-        basis = _normal_basis([drawn[pivot]])
-        candidate = None
-        for _ in range(_LOCAL_TRIES):
-            candidate = _random_vector(basis, rng, _DIRECTION_BOUND)
-            if _fits(key, candidate, {**drawn, **crank_vectors}, neighbours, plan.virtual):
-                break
-        crank_vectors[key] = candidate
-    return drawn, crank_vectors, None
 
 
 def _point_entities(plan):
@@ -293,7 +135,7 @@ def _accidental(plan, geometry, pitches):
     directions = geometry.directions
     for r in sorted(plan.virtual):
         for k in sorted(plan.resolved.groups):
-            if k != r and not any(_cross(directions[r], directions[k])):
+            if k != r and not any(cross(directions[r], directions[k])):
                 found.setdefault(("∥named", r, k), ("direction", ("∥", r, k)))
     return mechanism, found
 
@@ -441,7 +283,7 @@ def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Me
         return None
     rng = random.Random(seed)
     pitches = _draw_pitches(structure, rng)
-    directions, cranks, problem = _draw_directions(plan, _direction_order(plan), rng)
+    directions, cranks, problem = draw_directions(plan, direction_order(plan), rng)
     if problem is not None:
         return None
     geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
@@ -466,17 +308,17 @@ def _search(plan, rng, pitches):
 
     Returns ``(geometry, implied relations, problems seen)``; ``geometry`` is
     None when every draw had a relation that was not stated and not forced.
-    Draws use one direction order at a time (:func:`_direction_order`, then
+    Draws use one direction order at a time (:func:`direction_order`, then
     randomised ones); when relations are forced, a few orders are compared
     and the instance with the fewest implied relations is kept.
     """
     problems, best, draws = {}, None, 0
     for k in range(_ORDERS):
-        order = _direction_order(plan, rng if k > 1 else None, named_first=k == 1)
+        order = direction_order(plan, rng if k > 1 else None, named_first=k == 1)
         evidence = []
         while draws < _ATTEMPTS and len(evidence) < _DRAWS_PER_ORDER:
             draws += 1
-            directions, cranks, problem = _draw_directions(plan, order, rng)
+            directions, cranks, problem = draw_directions(plan, order, rng)
             if problem is not None:
                 # the perpendicular relations got stuck in this order: try another
                 problems[problem] = problems.get(problem, 0) + 1
@@ -522,27 +364,27 @@ def _collapsed(plan, found):
     """The relations found, one per relation between parallel groups (or lines): the
     measured relations are between axes, and a relation of two groups holds between
     every axis of one and every axis of the other.  ``{group relation: message}``."""
-    resolved = plan.resolved
-
-    def root(kind, key):
-        if kind in ("∥", "⊥", "coplanar", "∥named"):
-            return resolved.direction.get(key, key)
-        return resolved.line.get(key, key)
-
     out = {}
     for relation in sorted(found, key=repr):
-        kind = relation[0]
-        roots = tuple(sorted({root(kind, k) for k in relation[1:]}, key=repr))
-        if (kind,) + roots not in out:
-            out[(kind,) + roots] = describe(plan, found[relation][1])
+        key = _group_relation(plan, relation)
+        if key not in out:
+            out[key] = describe(plan, found[relation][1])
     return out
+
+
+def _group_relation(plan, relation):
+    """The relation between parallel groups (or lines) that an axis relation is of."""
+    resolved, kind = plan.resolved, relation[0]
+    roots = resolved.direction if kind in ("∥", "⊥", "coplanar", "∥named") else resolved.line
+    return (kind,) + tuple(sorted({roots.get(k, k) for k in relation[1:]}, key=repr))
 
 
 def _cost(plan, found):
     """How special an instance with implied relations is: first the named directions
     parallel to something (two names mean two directions: ``[1∥d, 2⊥d2]`` where d2 ∥ d
     would also solve the relations), then the number of relations between groups."""
-    return sum(1 for key in found if key[0] == "∥named"), len(_collapsed(plan, found))
+    return (sum(1 for key in found if key[0] == "∥named"),
+            len({_group_relation(plan, relation) for relation in found}))
 
 
 def _implied_note(plan, mechanism, found):

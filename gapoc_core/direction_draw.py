@@ -1,0 +1,236 @@
+"""The directions of a generic instance: parallel groups and Pa cranks, drawn exactly.
+
+Every direction is a small primitive integer vector, drawn at random in the
+orthogonal complement of the directions it must be ⊥ to and drawn again (up
+to :data:`LOCAL_TRIES` times) while it has an accidental relation with the
+ones drawn before it: parallel, ⊥ or coplanar where nothing stated says so.
+:mod:`gapoc.generic_builder` draws the points and checks the whole instance.
+
+Examples
+--------
+>>> import random
+>>> normal_basis([(0, 0, 2)])
+((0, 1, 0), (1, 0, 0))
+>>> v = random_vector(normal_basis([(0, 0, 1)]), random.Random(1), 5)
+>>> v[2], v == primitive(v)
+(0, True)
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+
+from .exact import primitive
+from .structure import JOINT_AXES
+
+__all__ = ["cross", "direction_order", "draw_directions", "normal_basis", "random_vector"]
+
+#: draws of one direction before keeping one that has an accidental relation
+LOCAL_TRIES = 12
+#: the largest absolute coefficient of a drawn direction in its basis
+DIRECTION_BOUND = 5
+
+
+def random_vector(basis, rng, bound):
+    """A non-zero random integer combination of ``basis`` (independent integer
+    vectors), primitive."""
+    coefficients = _nonzero_coefficients(len(basis), rng, bound)
+    return primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3)))
+
+
+def _nonzero_coefficients(count, rng, bound):
+    """``count`` random integers in ``[-bound, bound]``, drawn again until one is not 0
+    (then their combination of independent vectors is not the zero vector)."""
+    while True:
+        coefficients = [rng.randint(-bound, bound) for _ in range(count)]
+        if any(coefficients):
+            return coefficients
+
+
+def normal_basis(rows):
+    """An integer basis of the directions ⊥ every row (integer vectors): exact, no division.
+
+    >>> normal_basis([(0, 0, 2)])
+    ((0, 1, 0), (1, 0, 0))
+    >>> normal_basis([(1, 0, 0), (0, 1, 0), (0, 0, 1)])
+    ()
+    """
+    independent = []
+    for r in rows:
+        if not any(r):
+            continue
+        if not independent or (len(independent) == 1 and any(cross(independent[0], r))):
+            independent.append(r)
+        elif len(independent) == 2 and _det(independent[0], independent[1], r):
+            return ()
+    if not independent:
+        return _IDENTITY
+    if len(independent) == 2:
+        return (primitive(cross(*independent)),)
+    normals = [cross(independent[0], e) for e in _IDENTITY]
+    normals = [primitive(n) for n in normals if any(n)]
+    second = next(n for n in normals[1:] if any(cross(normals[0], n)))
+    return (normals[0], second)
+
+
+_IDENTITY = ((1, 0, 0), (0, 1, 0), (0, 0, 1))
+
+
+# integer vector helpers: every drawn direction and point is integral
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _det(a, b, c):
+    return _dot(a, cross(b, c))
+
+
+def _direction_entities(plan):
+    """Direction-bearing entities to verify: real groups and Pa cranks, with their ⊥ sets."""
+    resolved = plan.resolved
+    neighbours = {r: set() for r in resolved.groups}
+    for pair in resolved.perpendicular:
+        a, b = tuple(pair)
+        neighbours[a].add(b)
+        neighbours[b].add(a)
+    cranks = []
+    for b, pattern in enumerate(plan.structure.branches):
+        axis = 0
+        for j, letter in enumerate(pattern.joints):
+            axis += JOINT_AXES[letter]
+            if letter == "Pa":
+                key = ("crank", b, j)
+                pivot = resolved.direction[("a", b, axis)]
+                neighbours[key] = {pivot}
+                cranks.append((key, pivot))
+    return neighbours, cranks
+
+
+def _fits(key, vector, drawn, neighbours, virtual):
+    """Does ``vector`` for ``key`` have no accidental relation with the directions drawn?"""
+    if key in virtual:
+        return True
+    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
+    for k, v in others:
+        if not any(cross(vector, v)):
+            return False
+        if _dot(vector, v) == 0 and k not in neighbours[key] and key not in neighbours[k]:
+            return False
+    for (k1, v1), (k2, v2) in combinations(others, 2):
+        if _det(vector, v1, v2) == 0 and not (neighbours[key] & neighbours[k1] & neighbours[k2]):
+            return False
+    return True
+
+
+def _doomed(key, basis, drawn, neighbours, virtual):
+    """Does every non-zero vector of ``basis``'s span fail :func:`_fits`?
+
+    True when one of the relations :func:`_fits` refuses holds on the whole span
+    (the relations drawn so far force it): parallel to a drawn direction (a
+    one-vector span along it), ⊥ one, or coplanar with two.
+
+    >>> _doomed("c", ((0, 0, 1),), {"a": (1, 0, 0)}, {"a": set(), "c": set()}, ())
+    True
+    >>> _doomed("c", ((0, 1, 0), (0, 0, 1)), {"a": (1, 1, 0)}, {"a": set(), "c": set()}, ())
+    False
+    """
+    if key in virtual:
+        return False
+    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
+    for k, v in others:
+        if len(basis) == 1 and not any(cross(basis[0], v)):
+            return True
+        if (k not in neighbours[key] and key not in neighbours[k]
+                and all(_dot(b, v) == 0 for b in basis)):
+            return True
+    for (k1, v1), (k2, v2) in combinations(others, 2):
+        if not (neighbours[key] & neighbours[k1] & neighbours[k2]):
+            normal = cross(v1, v2)
+            if all(_dot(b, normal) == 0 for b in basis):
+                return True
+    return False
+
+
+def _fitting_vector(key, basis, drawn, neighbours, virtual, rng):
+    """A random vector of ``basis``'s span that :func:`_fits`, in at most
+    :data:`LOCAL_TRIES` draws (else the last one drawn).
+
+    When the first draw fails and every vector of the span would
+    (:func:`_doomed`), the other draws are only taken from ``rng``, not
+    tested: the same stream and the same vector as testing each.
+    """
+    candidate = random_vector(basis, rng, DIRECTION_BOUND)
+    if _fits(key, candidate, drawn, neighbours, virtual):
+        return candidate
+    if _doomed(key, basis, drawn, neighbours, virtual):
+        for _ in range(LOCAL_TRIES - 1):
+            coefficients = _nonzero_coefficients(len(basis), rng, DIRECTION_BOUND)
+        return primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis))
+                               for i in range(3)))
+    for _ in range(LOCAL_TRIES - 1):
+        candidate = random_vector(basis, rng, DIRECTION_BOUND)
+        if _fits(key, candidate, drawn, neighbours, virtual):
+            break
+    return candidate
+
+
+def direction_order(plan, rng=None, named_first=False):
+    """The order to draw parallel groups in: maximum-cardinality search.
+
+    Next is the group with the most ⊥ neighbours drawn already; among those,
+    groups of axes before named directions (a named direction is only a
+    carrier of conditions, best fitted to the axes), then the most ⊥
+    neighbours in all, then the least key.  With ``rng`` every tie after the
+    first rule is broken at random instead.  Drawing a group right after
+    what it must be ⊥ to keeps the instance as general as the relations
+    allow: in ``3-{-R⊥P-S-}[1⊥d]`` d comes second and the other R axes stay
+    free in its normal plane.  ``named_first`` draws the named directions
+    first, then the groups with the most ⊥ neighbours: in
+    ``3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]`` every P is ⊥ d and ⊥ d2, and drawing the P's
+    before d2 would leave d2 no choice but d.
+    """
+    neighbours, _ = _direction_entities(plan)
+    roots = sorted(plan.resolved.groups)
+    rank = {r: i for i, r in enumerate(roots)}
+    if rng is not None:
+        tie = {r: rng.random() for r in roots}
+
+        def priority(r):
+            return (drawn[r], tie[r])
+    else:
+        def priority(r):
+            if named_first:     # named directions, then the groups with most ⊥ neighbours
+                return (r in plan.virtual, len(neighbours[r]), -rank[r])
+            return (drawn[r], r not in plan.virtual, len(neighbours[r]), -rank[r])
+    drawn = {r: 0 for r in roots}
+    order, remaining = [], set(roots)
+    while remaining:
+        pick = max(remaining, key=priority)
+        remaining.discard(pick)
+        order.append(pick)
+        for n in neighbours[pick]:
+            if n in drawn:
+                drawn[n] += 1
+    return tuple(order)
+
+
+def draw_directions(plan, order, rng):
+    neighbours, cranks = _direction_entities(plan)
+    drawn = {}
+    for root in order:
+        rows = [drawn[n] for n in neighbours[root] if n in drawn]
+        basis = normal_basis(rows)
+        if not basis:
+            return None, None, ("the perpendicular relations cannot all hold in space "
+                                f"(nothing is left for {plan.name(root)})")
+        drawn[root] = _fitting_vector(root, basis, drawn, neighbours, plan.virtual, rng)
+    crank_vectors = {}
+    for key, pivot in cranks:
+        basis = normal_basis([drawn[pivot]])
+        crank_vectors[key] = _fitting_vector(key, basis, {**drawn, **crank_vectors}, neighbours,
+                                             plan.virtual, rng)
+    return drawn, crank_vectors, None
