@@ -1,0 +1,62 @@
+"""The direction draw's shortcut against the plain loop it stands for.
+
+``_fitting_vector`` skips the tests of the remaining tries when every vector of
+the span fails (:func:`_doomed`); it must give the same vector and leave the
+random stream where the plain loop (draw, test, up to ``LOCAL_TRIES`` times)
+leaves it, and ``_doomed`` must be true exactly when no vector of the span fits.
+"""
+
+import itertools
+import random
+
+import pytest
+
+from gapoc.direction_draw import (DIRECTION_BOUND, LOCAL_TRIES, _doomed, _fits,
+                                  _fitting_vector, normal_basis, random_vector)
+
+AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (1, -1, 0), (0, 1, 1), (1, 1, 1), (2, 1, 0)]
+
+
+def _plain(key, basis, drawn, neighbours, virtual, rng):
+    candidate = None
+    for _ in range(LOCAL_TRIES):
+        candidate = random_vector(basis, rng, DIRECTION_BOUND)
+        if _fits(key, candidate, drawn, neighbours, virtual):
+            break
+    return candidate
+
+
+def _cases(count):
+    rng = random.Random(7)
+    for _ in range(count):
+        drawn = {k: rng.choice(AXES) for k in rng.sample("abcd", rng.randint(1, 4))}
+        neighbours = {k: set() for k in (*drawn, "x")}
+        for k in drawn:
+            if rng.random() < 0.4:
+                neighbours["x"].add(k)
+                neighbours[k].add("x")
+        rows = [drawn[k] for k in neighbours["x"]]
+        basis = normal_basis(rows)
+        if basis:
+            yield basis, drawn, neighbours
+
+
+@pytest.mark.parametrize("case", list(itertools.islice(_cases(400), 300)))
+def test_the_shortcut_draws_what_the_loop_draws(case):
+    basis, drawn, neighbours = case
+    for seed in range(3):
+        fast, slow = random.Random(seed), random.Random(seed)
+        assert _fitting_vector("x", basis, drawn, neighbours, (), fast) == \
+            _plain("x", basis, drawn, neighbours, (), slow)
+        assert fast.random() == slow.random()          # the stream is where the loop leaves it
+
+
+def test_doomed_exactly_when_nothing_in_the_span_fits():
+    doomed = 0
+    for basis, drawn, neighbours in _cases(400):
+        spans = [tuple(sum(c * b[i] for c, b in zip(cs, basis)) for i in range(3))
+                 for cs in itertools.product(range(-3, 4), repeat=len(basis))]
+        fits = any(_fits("x", v, drawn, neighbours, ()) for v in spans if any(v))
+        assert _doomed("x", basis, drawn, neighbours, ()) == (not fits)
+        doomed += not fits
+    assert doomed > 20            # the cases reach the shortcut
