@@ -195,6 +195,7 @@ def summary_table(result, limit: int = 25) -> str:
                      f"{c['mixed_leg_sets']} class multisets tried, "
                      f"{c.get('mixed_options_vocabulary', 0)} assemblies in the vocabulary, "
                      f"{c.get('mixed_options', 0)} left by the intersection rules, "
+                     f"{c.get('mixed_options_drawn_out', 0)} of them refused by the bare draw, "
                      f"{c.get('mixed_options_evaluated', 0)} built, "
                      f"{c['mixed_accepted']} give the target"
                      + (f"; {c['mixed_rule_disagreements']} accepted ones the rules drop"

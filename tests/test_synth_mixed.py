@@ -32,6 +32,7 @@ from gapoc.synth.mixed import (MixedAssembly, class_members, is_weaker_mixed, le
                                mixed_structure_value, poc_class, states_only_relations)
 from gapoc.synth.mixed_rules import IntersectionScreen
 from gapoc.synth.normal_form import SAME, SEPARATOR
+from gapoc.synth.output import summary_table
 from gapoc.synth.patterns import parse_key
 from gapoc.synth.mixed_search import MixedTask, evaluate_mixed, mixed_pruning_disagreements
 from gapoc.synth.search import branch_candidates, mechanism_numbers
@@ -101,6 +102,11 @@ def test_counts_add_up(mixed_run):
     assert c["mixed_options_evaluated"] + c["mixed_options_drawn_out"] <= c["mixed_options"] \
         <= c["mixed_options_vocabulary"]
     assert c["mixed_accepted"] <= c["mixed_options_evaluated"]
+    summary = summary_table(result)             # the command's summary says each count
+    assert (f"{c['mixed_options']} left by the intersection rules, "
+            f"{c['mixed_options_drawn_out']} of them refused by the bare draw, "
+            f"{c['mixed_options_evaluated']} built, {c['mixed_accepted']} give the target"
+            ) in summary
 
 
 def test_symmetric_rows_are_unchanged_by_mixed(mixed_run, synthesis):
