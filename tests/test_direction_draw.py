@@ -12,7 +12,9 @@ import random
 import pytest
 
 from gapoc.direction_draw import (DIRECTION_BOUND, LOCAL_TRIES, _doomed, _fits,
-                                  _fitting_vector, normal_basis, random_vector)
+                                  _fitting_vector, _nonzero_coefficients, _primitive,
+                                  normal_basis, random_vector)
+from gapoc.exact import primitive
 
 AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (1, -1, 0), (0, 1, 1), (1, 1, 1), (2, 1, 0)]
 
@@ -60,3 +62,18 @@ def test_doomed_exactly_when_nothing_in_the_span_fits():
         assert _doomed("x", basis, drawn, neighbours, ()) == (not fits)
         doomed += not fits
     assert doomed > 20            # the cases reach the shortcut
+
+
+def test_the_fast_helpers_agree_with_the_general_ones():
+    rng = random.Random(3)
+    for _ in range(2000):
+        v = tuple(rng.randint(-40, 40) for _ in range(3))
+        if any(v):
+            assert _primitive(v) == primitive(v)
+    for count in (1, 2, 3):                      # choice of the range draws what randint draws
+        fast, slow = random.Random(count), random.Random(count)
+        for _ in range(500):
+            expected = None
+            while not expected or not any(expected):
+                expected = [slow.randint(-DIRECTION_BOUND, DIRECTION_BOUND) for _ in range(count)]
+            assert _nonzero_coefficients(count, fast, DIRECTION_BOUND) == expected
