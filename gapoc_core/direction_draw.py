@@ -18,7 +18,6 @@ Examples
 
 from __future__ import annotations
 
-import math
 from itertools import combinations
 
 from .exact import primitive
@@ -35,8 +34,12 @@ DIRECTION_BOUND = 5
 def random_vector(basis, rng, bound):
     """A non-zero random integer combination of ``basis`` (independent integer
     vectors), primitive."""
-    coefficients = _nonzero_coefficients(len(basis), rng, bound)
-    return _primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3)))
+    return _combination(_nonzero_coefficients(len(basis), rng, bound), basis)
+
+
+def _combination(coefficients, basis):
+    """The primitive integer vector ``Σ cᵢ bᵢ`` (not zero: some cᵢ is not, the bᵢ independent)."""
+    return primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3)))
 
 
 def _nonzero_coefficients(count, rng, bound):
@@ -46,28 +49,12 @@ def _nonzero_coefficients(count, rng, bound):
     ``rng.choice`` of the range draws what ``rng.randint(-bound, bound)`` draws (both
     take one ``_randbelow(2 bound + 1)``), in a third less time.
     """
-    values = _COEFFICIENTS.get(bound) or _COEFFICIENTS.setdefault(
-        bound, tuple(range(-bound, bound + 1)))
-    choice = rng.choice
+    values, choice = range(-bound, bound + 1), rng.choice
     while True:
         coefficients = [choice(values) for _ in range(count)]
         if any(coefficients):
             return coefficients
 
-
-_COEFFICIENTS = {}
-
-
-def _primitive(v):
-    """:func:`gapoc.exact.primitive` of a non-zero integer 3-vector, without its general case.
-
-    >>> _primitive((0, -4, 6)), primitive((0, -4, 6))
-    ((0, 2, -3), (0, 2, -3))
-    """
-    g = math.gcd(*v)
-    if v[0] < 0 or (v[0] == 0 and (v[1] < 0 or (v[1] == 0 and v[2] < 0))):
-        g = -g
-    return v if g == 1 else (v[0] // g, v[1] // g, v[2] // g)
 
 
 def normal_basis(rows):
@@ -89,9 +76,9 @@ def normal_basis(rows):
     if not independent:
         return _IDENTITY
     if len(independent) == 2:
-        return (_primitive(cross(*independent)),)
+        return (primitive(cross(*independent)),)
     normals = [cross(independent[0], e) for e in _IDENTITY]
-    normals = [_primitive(n) for n in normals if any(n)]
+    normals = [primitive(n) for n in normals if any(n)]
     second = next(n for n in normals[1:] if any(cross(normals[0], n)))
     return (normals[0], second)
 
@@ -192,8 +179,7 @@ def _fitting_vector(key, basis, drawn, neighbours, virtual, rng):
     if _doomed(key, basis, drawn, neighbours, virtual):
         for _ in range(LOCAL_TRIES - 1):
             coefficients = _nonzero_coefficients(len(basis), rng, DIRECTION_BOUND)
-        return _primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis))
-                               for i in range(3)))
+        return _combination(coefficients, basis)
     for _ in range(LOCAL_TRIES - 1):
         candidate = random_vector(basis, rng, DIRECTION_BOUND)
         if _fits(key, candidate, drawn, neighbours, virtual):

@@ -203,14 +203,12 @@ def primitive(a):
         a = [Fraction(x) for x in a]
         denominator = math.lcm(*(x.denominator for x in a))
         ints = [int(x * denominator) for x in a]
-    if all(x == 0 for x in ints):
-        return tuple(0 for _ in ints)
     g = math.gcd(*ints)
-    ints = [i // g for i in ints]
-    lead = next(i for i in ints if i != 0)
-    if lead < 0:
-        ints = [-i for i in ints]
-    return tuple(ints)
+    if g == 0:
+        return tuple(0 for _ in ints)
+    if next(i for i in ints if i != 0) < 0:
+        g = -g
+    return tuple(ints) if g == 1 else tuple(i // g for i in ints)
 
 
 def integer_rank(rows) -> int:

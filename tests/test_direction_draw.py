@@ -12,9 +12,8 @@ import random
 import pytest
 
 from gapoc.direction_draw import (DIRECTION_BOUND, LOCAL_TRIES, _doomed, _fits,
-                                  _fitting_vector, _nonzero_coefficients, _primitive,
-                                  normal_basis, random_vector)
-from gapoc.exact import primitive
+                                  _fitting_vector, _nonzero_coefficients, normal_basis,
+                                  random_vector)
 
 AXES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (1, -1, 0), (0, 1, 1), (1, 1, 1), (2, 1, 0)]
 
@@ -64,12 +63,7 @@ def test_doomed_exactly_when_nothing_in_the_span_fits():
     assert doomed > 20            # the cases reach the shortcut
 
 
-def test_the_fast_helpers_agree_with_the_general_ones():
-    rng = random.Random(3)
-    for _ in range(2000):
-        v = tuple(rng.randint(-40, 40) for _ in range(3))
-        if any(v):
-            assert _primitive(v) == primitive(v)
+def test_the_coefficients_are_the_draws_of_randint():
     for count in (1, 2, 3):                      # choice of the range draws what randint draws
         fast, slow = random.Random(count), random.Random(count)
         for _ in range(500):
