@@ -27,23 +27,19 @@ Examples
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import NamedTuple
-
-import numpy as np
 
 from gapoc.analysis import analyze, choose_reference_point
 from gapoc.errors import GapocError
-from gapoc.floating import RANK_TOLERANCE, FloatSubspace
-from gapoc.mechanism import Mechanism, branch_pairs, twist
-from gapoc.rules.dof import dof_from_loops, loop_dimensions, platform_space
-from gapoc.subspace import Subspace
+from gapoc.mechanism import Mechanism
 
 from .assembly import (assembly_options, assembly_text, assembly_words,
                        build_mixed_mechanism, build_parallel_mechanism, is_weaker,
                        structure_notation, structure_value)
-from .branches import generic_reference_point, instance_seed
+from .branches import instance_seed
 from .library import build_library, cache_directory
+from .mechanism_numbers import float_screen_numbers, mechanism_numbers
 from .mixed import mixed_assembly_symbols, mixed_assembly_words, mixed_structure
 from .naming import known_name
 from .normal_form import collapse_rows
@@ -103,63 +99,10 @@ class SynthesisResult:
     disagreements: tuple = ()    # (key, engine numbers, predicted numbers), with check_rules
 
 
-def mechanism_numbers(mechanism: Mechanism, span=Subspace.span) -> dict:
-    """POC numbers and DOF of a mechanism at its own pose (generic o′).
-
-    Exact by default (any subspace type with ``span`` works); assemblies are
-    screened first with :func:`float_screen_numbers` and every acceptance is
-    confirmed here, exactly (the tests compare the two).
-    """
-    o = generic_reference_point(mechanism.branches)
-    spaces = [span([twist(p, o) for p in branch_pairs(b)], 6) for b in mechanism.branches]
-    platform = platform_space(spaces)
-    xi = loop_dimensions(spaces)
-    rotations = platform.project((0, 1, 2)).dim
-    mobility = dof_from_loops([b.freedom for b in mechanism.branches], xi)
-    return {"dim": platform.dim, "rotations": rotations,
-            "translations": platform.dim - rotations, "dof": mobility, "xi": xi}
-
-
 def _accepts(numbers, a, b, allow_idle):
     if numbers["translations"] != a or numbers["rotations"] != b:
         return False
     return numbers["dof"] == a + b or (allow_idle and numbers["dof"] > a + b)
-
-
-def float_screen_numbers(mechanism: Mechanism) -> dict:
-    """The same numbers as :func:`mechanism_numbers`, fast, in floats.
-
-    One loop-closure matrix: its null space is the mechanism's motion (its
-    size is the DOF) and branch 1's twists map it onto the platform's
-    motion.  Ranks use :data:`gapoc.floating.RANK_TOLERANCE` on unit twists
-    (moments scaled by the mechanism's size, then every twist to length 1:
-    the exact builder's directions can be integers of 14 digits beside ones
-    of 2, and a relative tolerance would take the short twists for zero).
-    """
-    o = generic_reference_point(mechanism.branches)
-    size = float(max([1] + [abs(x - y) for b in mechanism.branches for j in b.joints
-                            for v in (j.point, j.crank) if v is not None
-                            for x, y in zip(v, o)]))
-    blocks = []
-    for branch in mechanism.branches:
-        rows = np.array([[float(x) for x in twist(p, o)] for p in branch_pairs(branch)])
-        rows[:, 3:] /= size
-        rows /= np.linalg.norm(rows, axis=1)[:, None]   # directions of any length: unit twists
-        blocks.append(rows.T)
-    widths = [blk.shape[1] for blk in blocks]
-    closure = np.zeros((6 * (len(blocks) - 1), sum(widths)))
-    for i, blk in enumerate(blocks[1:], start=1):
-        closure[6 * (i - 1):6 * i, :widths[0]] = blocks[0]
-        start = sum(widths[:i])
-        closure[6 * (i - 1):6 * i, start:start + widths[i]] = -blk
-    _, sv, vt = np.linalg.svd(closure)
-    rank = int(np.sum(sv > RANK_TOLERANCE * max(1.0, sv[0] if sv.size else 1.0)))
-    motion = vt[rank:]
-    platform = FloatSubspace.span((blocks[0] @ motion[:, :widths[0]].T).T, 6) \
-        if motion.size else FloatSubspace.zero(6)
-    dim, rotations = platform.dim, platform.project((0, 1, 2)).dim
-    return {"dim": dim, "rotations": rotations, "translations": dim - rotations,
-            "dof": motion.shape[0], "xi": None}
 
 
 def _accepts_mechanism(mechanism, a, b, allow_idle):
@@ -218,13 +161,15 @@ def _second_opinion(build, a, b, allow_idle):
     return votes == [True, True]
 
 
-def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
+def evaluate_assemblies(task: AssemblyTask, instances=None) -> tuple[str, list, int]:
     """Accepted minimal assemblies of one branch key: ``(key, [AssemblyChoice...], evaluated)``.
 
     Minimal by geometry (:func:`_minimal_assemblies`): an option is kept only
     when no accepted option's instance is weaker than (or the same as) its own.
     With ``prune``, an option the assembly rules rule out, or one bare draw shows
     too little mobile (:mod:`gapoc.synth.draw_screen`), is not built.
+    ``instances`` (a dict, or None) receives the first instance of each accepted
+    option that gave the target (the verification's instance, not built again).
     """
     key, a, b, n, allow_idle, expected, prune = task
     pattern = parse_key(key)
@@ -247,7 +192,7 @@ def evaluate_assemblies(task: AssemblyTask) -> tuple[str, list, int]:
                                                      _seed(key, option, salt), expected=expected)
 
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker, a, b, allow_idle,
-                                              allows)
+                                              allows, instances)
     return key, accepted, evaluated
 
 
@@ -282,7 +227,7 @@ def _memo(build):
     return memoised
 
 
-def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
+def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None, instances=None):
     """The options (weakest first) whose instances give the target, minimal by geometry.
 
     An option label-stronger than an accepted one (``weaker(done, option)``)
@@ -295,11 +240,14 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
     instance (:mod:`gapoc.synth.minimality`): it is skipped when an accepted
     option's geometry is weaker or the same (one geometry, one row), and on
     acceptance it removes the accepted options whose geometry is stronger.
-    Returns ``(accepted, number of options with an instance built)``.
+    Returns ``(accepted, number of options with an instance built)``; ``instances``
+    (a dict, or None) receives ``option: first instance`` for the accepted options
+    whose first instance passed (every one but those a second opinion let in).
     """
     from .minimality import geometry, is_weaker_geometry, same_geometry
 
     accepted, evaluated, failed_first = [], 0, []     # accepted: [(option, geometry)]
+    passed_first = {}       # option: its first instance, which gave the target
 
     def dominated(shape):
         return any(is_weaker_geometry(g, shape) or same_geometry(g, shape) for _, g in accepted)
@@ -323,6 +271,7 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
         evaluated += built > 0
         if ok:
             accepted = accept(option, shape)
+            passed_first[option] = first
         elif built == 1:
             failed_first.append((option, builder, shape))
     # a special first instance can also reject: each weaker option of an accepted one
@@ -333,31 +282,41 @@ def _minimal_assemblies(options, build, weaker, a, b, allow_idle, allows=None):
             accepted = [(o, g) for o, g in accepted if not weaker(option, o)]
             accepted = accept(option, shape)
     order = {o: i for i, o in enumerate(options)}
-    return sorted((o for o, _ in accepted), key=order.get), evaluated
+    kept = sorted((o for o, _ in accepted), key=order.get)
+    if instances is not None:
+        instances.update((o, passed_first[o]) for o in kept if o in passed_first)
+    return kept, evaluated
+
+
+def _candidate_text(key, assembly, n):
+    """The structure text and leg patterns of a symmetric (key) or mixed (tuple of keys) row."""
+    if isinstance(key, tuple):
+        patterns = [parse_key(k) for k in key]
+        return mixed_structure(patterns, assembly), patterns
+    pattern = parse_key(key)
+    return structure_notation(pattern, n, assembly), [pattern] * n
 
 
 def _build_candidate(key, assembly, n, expected, salt=0):
     """The mechanism and structure text of a symmetric (key) or mixed (tuple of keys) row."""
+    structure, patterns = _candidate_text(key, assembly, n)
     if isinstance(key, tuple):
         from .mixed_search import _mixed_seed
 
-        patterns = [parse_key(k) for k in key]
-        structure = mixed_structure(patterns, assembly)
         mechanism = build_mixed_mechanism(patterns, _mixed_seed(key, assembly, salt), expected,
                                           name=structure, assembly=assembly)
-        return mechanism, structure, patterns
-    pattern = parse_key(key)
-    structure = structure_notation(pattern, n, assembly)
-    mechanism = build_parallel_mechanism(pattern, n, assembly, _seed(key, assembly, salt),
-                                         name=structure, expected=expected)
-    return mechanism, structure, [pattern] * n
+    else:
+        mechanism = build_parallel_mechanism(patterns[0], n, assembly,
+                                             _seed(key, assembly, salt), name=structure,
+                                             expected=expected)
+    return mechanism, structure, patterns
 
 
 #: instance draws tried for a row when the first one is special (the assembly stage's draws)
 _ROW_DRAWS = 7
 
 
-def generic_candidate(key, assembly, a, b, n, allow_idle, expected):
+def generic_candidate(key, assembly, a, b, n, allow_idle, expected, built=None):
     """The instance a row is built from: the first draw that gives the target.
 
     The assembly stage accepts an option when independent instances agree,
@@ -368,9 +327,13 @@ def generic_candidate(key, assembly, a, b, n, allow_idle, expected):
     plane: a determinant of six directions), so the row is built from the
     first draw whose numbers are the target's: screened in floats, confirmed
     exactly before another draw is taken.  When no draw gives them the first
-    one is kept, and the full cycle rejects it.  Returns ``(mechanism,
-    structure, patterns, salt)``.
+    one is kept, and the full cycle rejects it.  ``built``: the assembly stage's
+    first instance of this candidate, when it gave the target there (the same
+    draw, not built again).  Returns ``(mechanism, structure, patterns, salt)``.
     """
+    if built is not None:
+        structure, patterns = _candidate_text(key, assembly, n)
+        return replace(built, name=structure), structure, patterns, 0
     first = _build_candidate(key, assembly, n, expected)
     if first[0] is None or _screen_accepts(first[0], a, b, allow_idle) or \
             _accepts(mechanism_numbers(first[0]), a, b, allow_idle):
@@ -389,7 +352,7 @@ def _screen_accepts(mechanism, a, b, allow_idle):
                                        (allow_idle and screen["dof"] > a + b))
 
 
-def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
+def verify_candidate(task: VerifyTask, built=None) -> tuple[dict, Mechanism]:
     """Build the row of one accepted candidate: full-cycle analysis decides.
 
     ``key`` is a pattern key (a symmetric mechanism under ``assembly``) or a
@@ -397,7 +360,7 @@ def verify_candidate(task: VerifyTask) -> tuple[dict, Mechanism]:
     :class:`~gapoc.synth.mixed.MixedAssembly`).
     """
     key, assembly, a, b, n, allow_idle, expected = task
-    mechanism, structure, patterns, salt = generic_candidate(*task)
+    mechanism, structure, patterns, salt = generic_candidate(*task, built=built)
     pattern = patterns[0]
     mechanism = mechanism.with_reference_point(choose_reference_point(mechanism))
     report = analyze(mechanism, at_configuration=False, keep_twists=True)
@@ -507,14 +470,17 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
              for k in candidates]
     store = TaskCache(cache_directory()) if cache else None
 
-    def chunked_runner(function, size, label):
-        def run(_, missing):
-            chunks = run_tasks(function, chunked(missing, size), jobs=jobs, backend=backend,
-                               scheduler=scheduler, label=label, progress=progress)
-            return [result for chunk in chunks for result in chunk]
-        return run
+    instances = {}      # (key, option): the assembly stage's first instance, which passed
 
-    assembler = chunked_runner(_evaluate_chunk, 16, "assemblies")
+    def assembler(_, missing):
+        chunks = run_tasks(_evaluate_chunk, chunked(missing, 16), jobs=jobs, backend=backend,
+                           scheduler=scheduler, label="assemblies", progress=progress)
+        out = []
+        for result, kept in (pair for chunk in chunks for pair in chunk):
+            instances.update(((result[0], option), m) for option, m in kept.items())
+            out.append(result)
+        return out
+
     evaluated, assembly_counts = evaluate_sharing_twins(
         tasks, lambda tasks: cached_results(store, evaluate_assemblies, tasks, assembler),
         ordered_options, check=check_rules)
@@ -544,7 +510,12 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
                                            tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
-    runner = chunked_runner(_verify_chunk, 4, "verification")
+    def runner(_, missing):     # each task with the instance its assembly kept, if any
+        chunks = run_tasks(_verify_chunk, chunked(
+            [(t, instances.get((t.key, t.assembly))) for t in missing], 4), jobs=jobs,
+            backend=backend, scheduler=scheduler, label="verification", progress=progress)
+        return [result for chunk in chunks for result in chunk]
+
     results, twin_counts = verify_sharing_twins(
         verify_tasks, lambda tasks: cached_results(store, verify_candidate, tasks, runner),
         check=check_rules, store=store)
@@ -588,8 +559,14 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
 
 
 def _evaluate_chunk(tasks):
-    return [evaluate_assemblies(t) for t in tasks]
+    """``(result, {option: first instance})`` of each task (:func:`evaluate_assemblies`)."""
+    out = []
+    for task in tasks:
+        kept = {}
+        out.append((evaluate_assemblies(task, kept), kept))
+    return out
 
 
-def _verify_chunk(tasks):
-    return [verify_candidate(t) for t in tasks]
+def _verify_chunk(pairs):
+    """The rows of ``(task, instance kept by its assembly or None)`` pairs."""
+    return [verify_candidate(task, built) for task, built in pairs]

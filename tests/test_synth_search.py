@@ -273,3 +273,48 @@ def test_a_row_keeps_its_first_draw_when_no_draw_gives_the_target(monkeypatch):
     built.clear()
     assert search.generic_candidate("k", None, 3, 0, 3, False, None)[::3] == ("draw 3", 3)
     assert built == [0, 1, 2, 3]
+
+
+def test_the_verification_takes_the_assembly_stage_instance_as_built():
+    """An accepted option's first instance, kept by the assembly stage, is the mechanism a
+    rebuild for its row gives (only the name differs before renaming)."""
+    from gapoc.synth import search
+    from gapoc.synth.library import build_library
+
+    library = build_library(3, targets=[(2, 1)], cache=False)
+    compared = 0
+    for key in search.branch_candidates(library, 2, 1):
+        task = search.AssemblyTask(key, 2, 1, 3, False, library.records[key].numbers)
+        kept = {}
+        _, options, _ = search.evaluate_assemblies(task, kept)
+        assert set(kept) <= set(options)
+        for option in kept:
+            row = search.VerifyTask(key, option, 2, 1, 3, False, task.expected)
+            assert search.generic_candidate(*row, built=kept[option]) == \
+                search.generic_candidate(*row)
+            compared += 1
+    assert compared >= 20
+
+
+def test_synthesize_hands_each_kept_instance_to_its_verification(monkeypatch):
+    """Verification builds only the rows whose instance the assembly stage did not keep, and
+    the rows are those of building every row afresh."""
+    from gapoc.synth import search
+
+    builds = []
+    build = search._build_candidate
+
+    def counted(*args, **kwargs):
+        builds.append(args[0])
+        return build(*args, **kwargs)
+
+    monkeypatch.setattr(search, "_build_candidate", counted)
+    reused = synthesize("2T0R", max_joints=3, jobs=1, cache=False)
+    with_reuse = len(builds)
+    monkeypatch.setattr(search, "_verify_chunk",
+                        lambda pairs: [search.verify_candidate(task) for task, _ in pairs])
+    builds.clear()
+    fresh = synthesize("2T0R", max_joints=3, jobs=1, cache=False)
+    assert fresh.counts["verified_in_full"] == reused.counts["verified_in_full"]
+    assert len(builds) >= with_reuse + reused.counts["verified_in_full"] // 2
+    assert reused.rows == fresh.rows and reused.rejected == fresh.rejected
