@@ -32,6 +32,7 @@ True
 from __future__ import annotations
 
 import random
+import threading
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -40,6 +41,8 @@ import numpy as np
 from .errors import MotionError
 from .exact import add, dot, scale, sub
 from .floating import RANK_TOLERANCE
+from .loop_kinematics import (JointLayout, cross_rows, joint_layout, joint_motions,
+                              joint_twists, loop_jacobian, loop_residual)
 
 __all__ = [
     "cross_rows",
@@ -211,81 +214,36 @@ def float_pose(branches_pairs, reference_point, scale_length: float) -> FloatPos
     return FloatPose(tuple(home), angles, scale_length)
 
 
-_EYE3 = np.eye(3)
-_EYE3.flags.writeable = False     # shared: every use makes a new array
-
-
-def _cross(a, b):
-    """``np.cross`` of two 3-vectors, the same products and differences, without its overhead.
-
-    >>> a, b = np.array([0.3, -1.7, 2.9]), np.array([1.1, 0.25, -4.0])
-    >>> bool(np.array_equal(_cross(a, b), np.cross(a, b)))
-    True
-    """
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
-def cross_rows(a, b):
-    """``np.cross(a, b)`` of 3-vectors or rows of them (broadcast), the same products and
-    differences, without its overhead (``moveaxis`` on every call).
-
-    >>> rows, b = np.array([[0.3, -1.7, 2.9], [1.0, 2.0, 3.0]]), np.array([1.1, 0.25, -4.0])
-    >>> bool(np.array_equal(cross_rows(rows, b), np.cross(rows, b)))
-    True
-    """
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
-
-
 def _axis_matrices(axis):
     """``(K, K²)`` of a unit axis: the Rodrigues rotation by θ is ``I + sin θ K + (1 − cos θ) K²``."""
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
     return k, k @ k
 
 
-def _rodrigues(turn, angle):
-    k, kk = turn
-    return _EYE3 + np.sin(angle) * k + (1 - np.cos(angle)) * kk
+#: the layouts of the latest homes (:func:`_layout`): a walk asks for one home many times
+_LAYOUTS = {}
+_LAYOUTS_KEPT = 16
+_LAYOUTS_LOCK = threading.Lock()     # a dask worker may walk in several threads
 
 
-def _branch_state(entries, angles):
-    """Twists (ω, v at the moving o′) of one branch and its platform motion."""
-    rot, trans = _EYE3, np.zeros(3)
-    current = []
-    for (kind, direction, extra, pitch, turn), angle in zip(entries, angles):
-        d = rot @ direction
-        if kind == "P":
-            current.append((kind, d, None, 0.0))
-            own_r, own_t = _EYE3, angle * direction
-        elif kind == "Pa":
-            turned = _rodrigues(turn, angle) @ extra
-            current.append((kind, d, rot @ turned, 0.0))
-            own_r, own_t = _EYE3, turned - extra
-        else:
-            p = rot @ extra + trans
-            current.append((kind, d, p, pitch))
-            own_r = _rodrigues(turn, angle)
-            own_t = extra - own_r @ extra + (pitch * angle * direction if kind == "H" else 0)
-        # new motion = previous ∘ own (own is expressed at home coordinates)
-        trans = rot @ own_t + trans
-        rot = rot @ own_r
-    return current, rot, trans
+def _layout(home) -> JointLayout:
+    """The joint arrays of a pose's ``home``, laid out once per home."""
+    with _LAYOUTS_LOCK:
+        kept = _LAYOUTS.get(id(home))
+        if kept is not None and kept[0] is home:
+            return kept[1]
+    layout = joint_layout(home)
+    with _LAYOUTS_LOCK:
+        if len(_LAYOUTS) >= _LAYOUTS_KEPT:
+            _LAYOUTS.pop(next(iter(_LAYOUTS)))
+        _LAYOUTS[id(home)] = (home, layout)      # the home is kept too: its id stays its own
+    return layout
 
 
-def _twists(current, origin):
-    rows = np.zeros((len(current), 6))
-    for row, (kind, d, extra, pitch) in zip(rows, current):
-        if kind == "P":
-            row[3:] = d
-        elif kind == "Pa":
-            row[3:] = _cross(d, extra)
-        else:
-            row[:3] = d
-            row[3:] = _cross(extra - origin, d) + pitch * d
-    return rows
+def _motions(pose):
+    """``(layout, joint motions)`` of ``pose`` at its angles."""
+    layout = _layout(pose.home)
+    return layout, joint_motions(layout, np.concatenate(pose.angles))
 
 
 def pose_twists(pose: FloatPose):
@@ -294,50 +252,25 @@ def pose_twists(pose: FloatPose):
     Also returns, per branch, the current pair geometry ``(kind, direction,
     point_or_crank, pitch)`` and the platform motion ``(R, t)``.
     """
-    states = [_branch_state(e, a) for e, a in zip(pose.home, pose.angles)]
-    origin = states[0][2]
-    return [(_twists(current, origin), current, (rot, trans)) for current, rot, trans in states]
-
-
-def _rotation_log(r):
-    cos = np.clip((np.trace(r) - 1) / 2, -1.0, 1.0)
-    angle = np.arccos(cos)
-    skew = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    if angle < 1e-8:
-        return skew / 2
-    return skew * angle / (2 * np.sin(angle))
-
-
-def _states(pose):
-    return [_branch_state(e, a) for e, a in zip(pose.home, pose.angles)]
-
-
-def _residual_from(states):
-    _, r1, t1 = states[0]
-    parts = [np.concatenate([_rotation_log(r1 @ rb.T), t1 - tb]) for _, rb, tb in states[1:]]
-    return np.concatenate(parts) if parts else np.zeros(0)
-
-
-def _jacobian_from(states):
-    sizes = [len(s[0]) for s in states]
-    offsets = np.cumsum([0] + sizes)
-    jac = np.zeros((6 * (len(states) - 1), offsets[-1]))
-    first = _twists(states[0][0], states[0][2]).T
-    for b in range(1, len(states)):
-        rows = slice(6 * (b - 1), 6 * b)
-        jac[rows, offsets[0]:offsets[1]] = first
-        jac[rows, offsets[b]:offsets[b + 1]] = -_twists(states[b][0], states[b][2]).T
-    return jac
+    layout, state = _motions(pose)
+    twists = joint_twists(layout, state)
+    out = []
+    for b, (start, stop) in enumerate(zip(layout.offsets, layout.offsets[1:])):
+        current = [(kind, state.direction[i], None if kind == "P" else state.place[i],
+                    float(layout.pitch[i]) if kind in ("R", "H") else 0.0)
+                   for i, kind in zip(range(start, stop), layout.kinds[start:stop])]
+        out.append((twists[start:stop], current, (state.rotation[b], state.translation[b])))
+    return out
 
 
 def closure_residual(pose: FloatPose) -> np.ndarray:
     """Stacked loop errors ``(log(R₁Rᵦᵀ), t₁ − tᵦ)`` for every branch b ≥ 2."""
-    return _residual_from(_states(pose))
+    return loop_residual(_motions(pose)[1])
 
 
 def closure_jacobian(pose: FloatPose) -> np.ndarray:
     """The Jacobian of :func:`closure_residual` in the joint variables."""
-    return _jacobian_from(_states(pose))
+    return loop_jacobian(*_motions(pose))
 
 
 def _with_angles(pose, flat):
@@ -357,13 +290,13 @@ def close_loops(pose: FloatPose, share=None) -> FloatPose:
     then retries with the rank tolerance.
     """
     flat = np.concatenate(pose.angles)
+    layout = _layout(pose.home)
     for _ in range(_NEWTON_ITERATIONS):
-        current = _with_angles(pose, flat)
-        states = _states(current)
-        residual = _residual_from(states)
+        state = joint_motions(layout, flat)
+        residual = loop_residual(state)
         if np.linalg.norm(residual) < _NEWTON_TOLERANCE:
-            return current
-        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=share)
+            return _with_angles(pose, flat)
+        step, *_ = np.linalg.lstsq(loop_jacobian(layout, state), -residual, rcond=share)
         flat = flat + step
         if not np.all(np.isfinite(flat)):
             break
@@ -380,10 +313,11 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
     ``(flat, residual_norm)`` for the caller to judge.
     """
     flat = np.asarray(flat, dtype=float).copy()
+    layout = _layout(pose.home)
     best, stalled = float("inf"), 0
     for _ in range(iterations):
-        states = _states(_with_angles(pose, flat))
-        residual = _residual_from(states)
+        state = joint_motions(layout, flat)
+        residual = loop_residual(state)
         norm = float(np.linalg.norm(residual))
         if norm < tolerance:
             return flat, norm
@@ -393,9 +327,9 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
         best = min(best, norm)
         # directions with singular values below this share are not stepped along:
         # near a rank drop they would send the step far off
-        step, *_ = np.linalg.lstsq(_jacobian_from(states), -residual, rcond=share)
+        step, *_ = np.linalg.lstsq(loop_jacobian(layout, state), -residual, rcond=share)
         flat = flat + step
-    current = _residual_from(_states(_with_angles(pose, flat)))
+    current = loop_residual(joint_motions(layout, flat))
     return flat, float(np.linalg.norm(current))
 
 
