@@ -59,7 +59,8 @@ class JointLayout(NamedTuple):
     joint's own translation is ``sign·(extra − R·extra) + linear·θ·direction``),
     ``turns_links`` (R or H, shaped to pick whole matrices), ``cranked`` (Pa, shaped
     to pick rows), ``shift`` (1.0 where a slot's place is moved by the translation
-    before it: R or H) and ``shape``; ``start``: the identity rotation of every branch.
+    before it: R or H) and ``shape``; ``start``: the identity rotation of every branch;
+    ``padded``: whether some slot holds no joint (legs of different lengths).
     """
 
     kinds: tuple
@@ -80,6 +81,7 @@ class JointLayout(NamedTuple):
     shift: np.ndarray
     shape: tuple
     start: np.ndarray
+    padded: bool
 
 
 class JointMotions(NamedTuple):
@@ -128,7 +130,7 @@ def joint_layout(home) -> JointLayout:
     start = np.broadcast_to(_EYE3, (len(home), 3, 3))
     return JointLayout(kinds, rotating, crank, pitch, branch, offsets, slots, direction, extra,
                        k, kk, sign, linear, turns_links[:, None, None], cranked[:, None], shift,
-                       (len(home), longest), start)
+                       (len(home), longest), start, len(slots) < size)
 
 
 def joint_motions(layout: JointLayout, flat) -> JointMotions:
@@ -142,8 +144,11 @@ def joint_motions(layout: JointLayout, flat) -> JointMotions:
     so the numbers are its numbers to the last bit.
     """
     count, longest = layout.shape
-    angle = np.zeros(count * longest)
-    angle[layout.slots] = flat
+    if layout.padded:
+        angle = np.zeros(count * longest)
+        angle[layout.slots] = flat
+    else:
+        angle = np.asarray(flat, dtype=float)
     turns = _EYE3 + np.sin(angle)[:, None, None] * layout.k + \
         (1 - np.cos(angle))[:, None, None] * layout.kk
     turned = (turns @ layout.extra[:, :, None])[:, :, 0]
@@ -163,9 +168,10 @@ def joint_motions(layout: JointLayout, flat) -> JointMotions:
         place[:, j] = moved[:, 1, :, 0] + shift[:, j] * translation
         translation = moved[:, 2, :, 0] + translation
         rotation = rotation @ own[:, j]
-    rows = layout.slots
-    return JointMotions(direction.reshape(-1, 3)[rows], place.reshape(-1, 3)[rows],
-                        rotation, translation)
+    direction, place = direction.reshape(-1, 3), place.reshape(-1, 3)
+    if layout.padded:
+        direction, place = direction[layout.slots], place[layout.slots]
+    return JointMotions(direction, place, rotation, translation)
 
 
 def cross_rows(a, b):

@@ -41,8 +41,8 @@ import numpy as np
 from .errors import MotionError
 from .exact import add, dot, scale, sub
 from .floating import RANK_TOLERANCE
-from .loop_kinematics import (JointLayout, cross_rows, joint_layout, joint_motions,
-                              joint_twists, loop_jacobian, loop_residual)
+from .loop_kinematics import (JointLayout, JointMotions, cross_rows, joint_layout,
+                              joint_motions, joint_twists, loop_jacobian, loop_residual)
 
 __all__ = [
     "cross_rows",
@@ -51,6 +51,7 @@ __all__ = [
     "FloatPose",
     "float_pose",
     "pose_twists",
+    "pose_joints",
     "closure_residual",
     "closure_jacobian",
     "close_loops",
@@ -244,6 +245,13 @@ def _motions(pose):
     """``(layout, joint motions)`` of ``pose`` at its angles."""
     layout = _layout(pose.home)
     return layout, joint_motions(layout, np.concatenate(pose.angles))
+
+
+def pose_joints(pose: FloatPose) -> JointMotions:
+    """Every joint's current direction and place (R or H point, Pa crank) and every
+    branch's platform motion, as arrays (:class:`gapoc.loop_kinematics.JointMotions`;
+    joints in the order of the flat joint vector)."""
+    return _motions(pose)[1]
 
 
 def pose_twists(pose: FloatPose):

@@ -199,7 +199,7 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
     import numpy as np
 
     from gapoc.floating import RANK_TOLERANCE
-    from gapoc.motion import FloatPose, cross_rows, float_pose, pose_twists
+    from gapoc.motion import FloatPose, cross_rows, float_pose, pose_joints
 
     pairs = branch_pairs(branch)
     size = 1.0 + max((max(abs(float(x)) for x in p.point) for p in pairs if p.point is not None),
@@ -213,9 +213,9 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
         rng = np.random.default_rng(seed)
         angles = rng.uniform(0.3, 1.2, len(pairs)) * rng.choice((-1, 1), len(pairs))
         angles[list(locked)] = 0.0
-        current = pose_twists(FloatPose(home.home, (angles,), home.scale))[0][1]
-        directions = np.array([d for _, d, _, _ in current])
-        directions /= np.linalg.norm(directions, axis=1)[:, None]
+        moved = pose_joints(FloatPose(home.home, (angles,), home.scale))
+        directions = moved.direction / np.linalg.norm(moved.direction, axis=1)[:, None]
+        points = moved.place
         for c, axes in members.items():
             if len(axes) > 1:
                 crossed = cross_rows(directions[axes[1:]], directions[axes[0]])
@@ -226,11 +226,11 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
             if np.max(np.abs(products)) > RANK_TOLERANCE:
                 broken.add(("perpendicular", (a, b)))
         for index, group in enumerate(pattern.concurrent):
-            p1, p2 = current[group[0]][2], current[group[1]][2]
+            p1, p2 = points[group[0]], points[group[1]]
             s1, s2 = directions[group[0]], directions[group[1]]
             n = cross_rows(s1, s2)
             centre = p1 + (cross_rows(p2 - p1, s2) @ n) / (n @ n) * s1
-            offsets = centre - np.array([current[a][2] for a in group])
+            offsets = centre - points[list(group)]
             if np.max(np.abs(cross_rows(offsets, directions[list(group)]))) > RANK_TOLERANCE:
                 broken.add(("concurrent", index))
     return frozenset(broken)
