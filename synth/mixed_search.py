@@ -55,7 +55,7 @@ def _mixed_seed(keys, assembly=None, salt=0):
     return instance_seed(text, salt)
 
 
-def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
+def evaluate_mixed(task: MixedTask, instances=None) -> tuple[tuple, list, dict]:
     """Accepted minimal assemblies of one mixed leg set: ``(keys, [MixedAssembly...], counts)``.
 
     The options are the per-leg vocabulary (:func:`~gapoc.synth.mixed.mixed_assembly_options`;
@@ -66,7 +66,8 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
     :func:`~gapoc.synth.search.evaluate_assemblies`.  ``counts``:
     ``options_vocabulary``, ``options_pruned``, ``options`` (left),
     ``options_drawn_out`` (refused by the draw) and ``options_evaluated``
-    (with an instance built).
+    (with an instance built).  ``instances`` (a dict, or None) receives the first
+    instance of each accepted option that gave the target, for the verification.
 
     >>> keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2           # 3T1R, 4 legs
     >>> _, accepted, counts = evaluate_mixed(MixedTask(keys, 3, 1, False, ((4, 1, 3, 3),) * 4))
@@ -95,26 +96,34 @@ def evaluate_mixed(task: MixedTask) -> tuple[tuple, list, dict]:
                            lambda option: _mixed_seed(keys, option, DRAW_SALT),
                            leg_dims, a + b, counts=counts)
     accepted, evaluated = _minimal_assemblies(options, build, is_weaker_mixed, a, b, allow_idle,
-                                              allows=allows if prune and draws else None)
+                                              allows=allows if prune and draws else None,
+                                              instances=instances)
     counts["options_evaluated"] = evaluated
     return keys, accepted, counts
 
 
-def mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=False):
+def mixed_candidates(library, candidates, n, a, b, allow_idle, run, check_rules=False,
+                     instances=None):
     """Accepted mixed leg sets (every class multiset, every minimal option) and the counts.
 
     With ``check_rules`` every option of the whole vocabulary is also built (no
     pruning, every class) and ``mixed_rule_disagreements`` counts the options it
     accepts that the pruned search loses (:func:`mixed_pruning_disagreements`);
-    the rows are the pruned search's.
+    the rows are the pruned search's.  ``instances`` (a dict, or None) receives
+    ``(keys, option): first instance`` of the accepted options whose first instance
+    gave the target.
     """
     leg_sets, classes = mixed_leg_sets(library.records, candidates, n, a, b)
     described = dict(leg_sets)
     tasks = [MixedTask(keys, a, b, allow_idle, tuple(library.records[k].numbers for k in keys),
                        True, tuple(library.records[k].text for k in keys))
              for keys, _ in leg_sets]
-    results = run(evaluate_mixed_chunk, chunked(tasks, 8))
-    evaluated = [result for chunk in results for result in chunk]
+    results = run(_evaluate_mixed_keeping, chunked(tasks, 8))
+    evaluated = []
+    for result, kept in (pair for chunk in results for pair in chunk):
+        evaluated.append(result)
+        if instances is not None:
+            instances.update(((result[0], option), m) for option, m in kept.items())
     accepted = [(keys, option) for keys, options, _ in evaluated for option in options]
     counts = {"mixed_classes": classes, "mixed_leg_sets": len(leg_sets),
               "mixed_accepted": len(accepted)}
@@ -163,3 +172,12 @@ def mixed_pruning_disagreements(full, pruned, tasks) -> list:
 
 def evaluate_mixed_chunk(tasks):
     return [evaluate_mixed(t) for t in tasks]
+
+
+def _evaluate_mixed_keeping(tasks):
+    """``(result, {option: first instance})`` of each task (:func:`evaluate_mixed`)."""
+    out = []
+    for task in tasks:
+        kept = {}
+        out.append((evaluate_mixed(task, kept), kept))
+    return out

@@ -503,8 +503,8 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
 
         from .mixed_search import mixed_candidates
 
-        mixed_sets, leg_classes, mixed_counts = mixed_candidates(library, candidates, n, a, b,
-                                                                 allow_idle, run, check_rules)
+        mixed_sets, leg_classes, mixed_counts = mixed_candidates(
+            library, candidates, n, a, b, allow_idle, run, check_rules, instances)
         for keys, option in mixed_sets:
             accepted.append((keys, option))
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,

@@ -318,3 +318,17 @@ def test_synthesize_hands_each_kept_instance_to_its_verification(monkeypatch):
     assert fresh.counts["verified_in_full"] == reused.counts["verified_in_full"]
     assert len(builds) >= with_reuse + reused.counts["verified_in_full"] // 2
     assert reused.rows == fresh.rows and reused.rejected == fresh.rejected
+
+
+def test_a_mixed_candidate_takes_its_kept_instance_as_built():
+    from gapoc.synth import search
+    from gapoc.synth.mixed_search import MixedTask, evaluate_mixed
+
+    keys = ("R.R.R.P|0.0.0.1|||", "P.R.R.R|0.1.1.1|||") * 2           # 3T1R, 4 legs
+    expected = ((4, 1, 3, 3),) * 4
+    kept = {}
+    _, options, _ = evaluate_mixed(MixedTask(keys, 3, 1, False, expected), kept)
+    assert options and set(kept) == set(options)
+    for option in options:
+        row = search.VerifyTask(keys, option, 3, 1, 4, False, expected)
+        assert search.generic_candidate(*row, built=kept[option]) == search.generic_candidate(*row)
