@@ -25,7 +25,7 @@ from .mixed import (is_weaker_mixed, mixed_assembly_options, mixed_leg_sets, mix
                     named_classes)
 from .parallel import chunked
 from .patterns import parse_key
-from .search import _minimal_assemblies
+from .search import _minimal_assemblies, keeping_instances
 
 __all__ = ["MixedTask", "evaluate_mixed", "mixed_candidates", "mixed_pruning_disagreements"]
 
@@ -175,9 +175,5 @@ def evaluate_mixed_chunk(tasks):
 
 
 def _evaluate_mixed_keeping(tasks):
-    """``(result, {option: first instance})`` of each task (:func:`evaluate_mixed`)."""
-    out = []
-    for task in tasks:
-        kept = {}
-        out.append((evaluate_mixed(task, kept), kept))
-    return out
+    """:func:`evaluate_mixed` of each task, with the instances it kept."""
+    return keeping_instances(evaluate_mixed, tasks)

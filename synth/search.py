@@ -558,13 +558,19 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
                            seconds, library.disagreements)
 
 
-def _evaluate_chunk(tasks):
-    """``(result, {option: first instance})`` of each task (:func:`evaluate_assemblies`)."""
+def keeping_instances(evaluate, tasks):
+    """``(evaluate(task, kept), kept)`` for each task: its result and ``{option: first
+    instance}`` of the accepted options whose first instance gave the target."""
     out = []
     for task in tasks:
         kept = {}
-        out.append((evaluate_assemblies(task, kept), kept))
+        out.append((evaluate(task, kept), kept))
     return out
+
+
+def _evaluate_chunk(tasks):
+    """:func:`evaluate_assemblies` of each task, with the instances it kept."""
+    return keeping_instances(evaluate_assemblies, tasks)
 
 
 def _verify_chunk(pairs):
