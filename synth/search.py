@@ -510,6 +510,7 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             verify_tasks.append(VerifyTask(keys, option, a, b, n, allow_idle,
                                            tuple(library.records[k].numbers for k in keys)))
     seconds["mixed"] = lap()
+
     def runner(_, missing):     # each task with the instance its assembly kept, if any
         chunks = run_tasks(_verify_chunk, chunked(
             [(t, instances.get((t.key, t.assembly))) for t in missing], 4), jobs=jobs,
