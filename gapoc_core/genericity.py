@@ -180,9 +180,14 @@ def _relations_of(branches) -> frozenset:
     for (v1, k1), (v2, k2) in combinations(classes, 2):
         if _dot(v1, v2) == 0:
             out.update(("⊥",) + tuple(sorted((x, y))) for x in k1 for y in k2)
-    for (v1, k1), (v2, k2), (v3, k3) in combinations(classes, 3):
-        if _dot(v1, _cross(v2, v3)) == 0:
-            out.update(("coplanar",) + tuple(sorted((x, y, z))) for x in k1 for y in k2 for z in k3)
+    # the triples i < j < k of classes, each pair's cross product made once
+    for j, (v2, k2) in enumerate(classes):
+        for v3, k3 in classes[j + 1:]:
+            n0, n1, n2 = _cross(v2, v3)
+            for v1, k1 in classes[:j]:
+                if v1[0] * n0 + v1[1] * n1 + v1[2] * n2 == 0:
+                    out.update(("coplanar",) + tuple(sorted((x, y, z)))
+                               for x in k1 for y in k2 for z in k3)
     for (k1, (d1, p1)), (k2, (d2, p2)) in combinations(sorted(lines.items()), 2):
         gap = _sub(p2, p1)
         if _zero(_cross(d1, d2)):

@@ -190,3 +190,35 @@ def test_the_search_keeps_one_row_per_geometry():
         for j, y in enumerate(shapes):
             assert i == j or not (is_weaker_geometry(x, y) or same_geometry(x, y)), \
                 (texts[i], texts[j])
+
+
+def test_coplanar_directions_are_every_coplanar_triple_of_classes():
+    """The coplanar relations are those of every triple of direction classes (the search
+    makes each pair's cross product once), on axes of small integers that fall into
+    parallel classes and coplanar triples often."""
+    from itertools import combinations
+
+    from gapoc import genericity
+
+    rng = random.Random(5)
+    found = 0
+    for _ in range(60):
+        def axis():
+            while True:
+                v = tuple(rng.randint(-1, 1) for _ in range(3))
+                if any(v):
+                    return v
+        legs = tuple(Branch(f"leg{b}", tuple(Joint("R", f"R{b}{j}", axis=axis(),
+                                                   point=tuple(rng.randint(-3, 3) for _ in range(3)))
+                                             for j in range(4)))
+                     for b in range(3))
+        mechanism = Mechanism("random", legs)
+        directions = genericity._entities(genericity._Branches(legs))[0]
+        classes = genericity._parallel_classes(directions)
+        expected = {("coplanar",) + tuple(sorted((x, y, z)))
+                    for (v1, k1), (v2, k2), (v3, k3) in combinations(classes, 3)
+                    if genericity._dot(v1, genericity._cross(v2, v3)) == 0
+                    for x in k1 for y in k2 for z in k3}
+        found += bool(expected)
+        assert {r for r in relations_holding(mechanism) if r[0] == "coplanar"} == expected
+    assert found > 30
