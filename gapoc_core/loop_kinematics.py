@@ -37,11 +37,17 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["JointLayout", "JointMotions", "joint_layout", "joint_motions", "joint_twists",
-           "loop_residual", "loop_jacobian", "rotation_logs", "cross_rows"]
+__all__ = ["JointLayout", "JointMotions", "axis_matrices", "joint_layout", "joint_motions",
+           "joint_twists", "loop_residual", "loop_jacobian", "rotation_logs", "cross_rows"]
 
 _EYE3 = np.eye(3)
 _EYE3.flags.writeable = False     # shared: every use makes a new array
+
+
+def axis_matrices(axis):
+    """``(K, K²)`` of a unit axis: the Rodrigues rotation by θ is ``I + sin θ K + (1 − cos θ) K²``."""
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return k, k @ k
 
 
 class JointLayout(NamedTuple):
@@ -98,7 +104,8 @@ class JointMotions(NamedTuple):
 def joint_layout(home) -> JointLayout:
     """The arrays of ``home``: per branch, entries ``(kind, direction,
     point_or_crank, pitch[, turn])`` (the entries of :class:`gapoc.motion.FloatPose`;
-    ``turn``, the axis's ``(K, K²)``, is made here when an entry has none)."""
+    ``turn``, the axis's ``(K, K²)`` of :func:`axis_matrices`, is made here when an entry
+    has none)."""
     entries = [e for branch in home for e in branch]
     kinds = tuple(e[0] for e in entries)
     rotating = np.array([kind in ("R", "H") for kind in kinds], dtype=bool)
@@ -121,9 +128,8 @@ def joint_layout(home) -> JointLayout:
             continue
         extra[slot] = entry[2]
         sign[slot] = -1.0 if kind == "Pa" else 1.0
-        turn = entry[4] if len(entry) > 4 and entry[4] is not None else None
-        k[slot] = turn[0] if turn else [[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]]
-        kk[slot] = turn[1] if turn else k[slot] @ k[slot]
+        k[slot], kk[slot] = entry[4] if len(entry) > 4 and entry[4] is not None \
+            else axis_matrices(d)
     turns_links, cranked = np.zeros(size, dtype=bool), np.zeros(size, dtype=bool)
     turns_links[slots], cranked[slots] = rotating, crank
     shift = turns_links.reshape(len(home), longest, 1).astype(float)

@@ -41,8 +41,9 @@ import numpy as np
 from .errors import MotionError
 from .exact import add, dot, scale, sub
 from .floating import RANK_TOLERANCE
-from .loop_kinematics import (JointLayout, JointMotions, cross_rows, joint_layout,
-                              joint_motions, joint_twists, loop_jacobian, loop_residual)
+from .loop_kinematics import (JointLayout, JointMotions, axis_matrices, cross_rows,
+                              joint_layout, joint_motions, joint_twists, loop_jacobian,
+                              loop_residual)
 
 __all__ = [
     "cross_rows",
@@ -208,17 +209,11 @@ def float_pose(branches_pairs, reference_point, scale_length: float) -> FloatPos
                 extra = None
             else:
                 extra = (np.array([float(x) for x in pair.point]) - origin) / scale_length
-            turn = None if pair.kind == "P" else _axis_matrices(direction)
+            turn = None if pair.kind == "P" else axis_matrices(direction)
             entries.append((pair.kind, direction, extra, float(pair.pitch) / scale_length, turn))
         home.append(tuple(entries))
     angles = tuple(np.zeros(len(b)) for b in home)
     return FloatPose(tuple(home), angles, scale_length)
-
-
-def _axis_matrices(axis):
-    """``(K, K²)`` of a unit axis: the Rodrigues rotation by θ is ``I + sin θ K + (1 − cos θ) K²``."""
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return k, k @ k
 
 
 #: the layouts of the latest homes (:func:`_layout`): a walk asks for one home many times
