@@ -32,11 +32,11 @@ from .mechanism_file import exact_json_number, float_written_numbers
 from .motion import (MOTION_SEED, closure_jacobian, closure_residual, float_pose,
                      move_parallel, move_serial_exactly, pose_twists)
 from .poc import InconsistentRecordError, read_poc, record_problems
+from .small_linalg import svd
 from .subspace import Subspace
 from gapoc.rules.actuation import check_actuation, choose_actuation
 from gapoc.rules.coupling import coupling_degree
-from gapoc.rules.dof import (dof_from_loops, idle_motions, loop_dimensions, over_constraints,
-                             platform_space)
+from gapoc.rules.dof import dof_from_loops, idle_motions, loops_and_platform, over_constraints
 
 __all__ = ["analyze", "choose_reference_point", "evaluate_pose", "inactive_axes",
            "mechanism_size", "report_problems"]
@@ -86,9 +86,8 @@ def evaluate_pose(mechanism, pairs_per_branch, twists_per_branch, directions_per
     names = direction_names(mechanism, pairs_per_branch, directions_per_branch)
     spaces = [span(twists, 6) for twists in twists_per_branch]
     freedoms = [b.freedom for b in mechanism.branches]
-    xi = loop_dimensions(spaces)
+    xi, platform = loops_and_platform(spaces)      # the platform: the loops' last meet
     mobility = dof_from_loops(freedoms, xi)
-    platform = platform_space(spaces)
     branches = []
     for branch, space in zip(mechanism.branches, spaces):
         entry = {"name": branch.name, "dof": branch.freedom}
@@ -225,7 +224,7 @@ def _null_space_rows(jacobian, joints):
     """Orthonormal rows spanning the null space of the closure Jacobian (joint rates)."""
     if jacobian.size == 0:
         return np.eye(joints)
-    _, values, vt = np.linalg.svd(jacobian)
+    _, values, vt = svd(jacobian, full_matrices=True)
     rank = int(np.sum(values > RANK_TOLERANCE * max(1.0, values[0] if values.size else 1.0)))
     return vt[rank:]
 

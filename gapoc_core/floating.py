@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .small_linalg import row_norms, singular_values, svd
+
 __all__ = ["RANK_TOLERANCE", "FloatSubspace", "numeric_rank", "singular_gap"]
 
 #: A singular value below this (after scaling every vector to unit length)
@@ -28,11 +30,11 @@ RANK_TOLERANCE = 1e-8
 def _orthonormal_rows(matrix: np.ndarray) -> np.ndarray:
     if matrix.size == 0:
         return np.zeros((0, matrix.shape[1] if matrix.ndim == 2 else 0))
-    norms = np.linalg.norm(matrix, axis=1)
+    norms = row_norms(matrix)
     matrix = matrix[norms > 0] / norms[norms > 0, None]
     if matrix.shape[0] == 0:
         return np.zeros((0, matrix.shape[1]))
-    _, s, vt = np.linalg.svd(matrix, full_matrices=False)
+    _, s, vt = svd(matrix)
     return vt[: int(np.sum(s > RANK_TOLERANCE * max(1.0, s[0])))]
 
 
@@ -49,11 +51,11 @@ def singular_gap(matrix) -> float:
     nothing was dropped or nothing kept.
     """
     matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
-    norms = np.linalg.norm(matrix, axis=1)
+    norms = row_norms(matrix)
     matrix = matrix[norms > 0] / norms[norms > 0, None]
     if matrix.shape[0] == 0:
         return float("inf")
-    s = np.linalg.svd(matrix, compute_uv=False)
+    s = singular_values(matrix)
     kept = s[s > RANK_TOLERANCE * max(1.0, s[0])]
     dropped = s[s <= RANK_TOLERANCE * max(1.0, s[0])]
     if kept.size == 0 or dropped.size == 0:
@@ -72,7 +74,12 @@ class FloatSubspace:
 
     @classmethod
     def span(cls, vectors, ambient: int | None = None) -> "FloatSubspace":
-        rows = np.array([[float(x) for x in v] for v in vectors], dtype=float)
+        if isinstance(vectors, np.ndarray) and vectors.dtype == float:
+            rows = vectors      # float rows already (a pose's twists): the same numbers
+        elif isinstance(vectors, list) and vectors and isinstance(vectors[0], np.ndarray):
+            rows = np.array(vectors, dtype=float)       # rows of a pose's twists
+        else:
+            rows = np.array([[float(x) for x in v] for v in vectors], dtype=float)
         if ambient is None:
             if rows.size == 0:
                 raise ValueError("the ambient dimension of an empty span must be given")
@@ -94,7 +101,7 @@ class FloatSubspace:
     def complement(self) -> "FloatSubspace":
         if self.dim == 0:
             return FloatSubspace(np.eye(self.ambient), self.ambient)
-        _, s, vt = np.linalg.svd(self.basis, full_matrices=True)
+        _, s, vt = svd(self.basis, full_matrices=True)
         return FloatSubspace(vt[self.dim:], self.ambient)
 
     def meet(self, other: "FloatSubspace") -> "FloatSubspace":
@@ -104,6 +111,29 @@ class FloatSubspace:
     def contains(self, v) -> bool:
         v = np.asarray(v, dtype=float)
         return numeric_rank(np.vstack([self.basis, v])) == self.dim
+
+    def contains_each(self, vectors) -> list:
+        """``[self.contains(v) for v in vectors]``, the SVDs made in one batch.
+
+        Every matrix is the one :meth:`contains` decomposes (the basis and the
+        vector, rows scaled to unit length), so the decisions are its own.
+
+        >>> FloatSubspace.span([(1, 0, 0), (0, 1, 0)]).contains_each([(1, 1, 0), (0, 1, 1)])
+        [True, False]
+        """
+        vectors = np.asarray(vectors, dtype=float).reshape(-1, self.ambient)
+        if vectors.shape[0] == 0:
+            return []
+        if not np.all(row_norms(vectors) > 0):      # a zero vector: as contains says
+            return [self.contains(v) for v in vectors]
+        stacked = np.concatenate(
+            [np.broadcast_to(self.basis, (vectors.shape[0],) + self.basis.shape),
+             vectors[:, None, :]], axis=1)
+        norms = np.sqrt(np.add.reduce(stacked * stacked, axis=2))
+        values = svd(stacked / norms[:, :, None])[1]
+        top = np.maximum(1.0, values[:, 0])
+        ranks = np.sum(values > RANK_TOLERANCE * top[:, None], axis=1)
+        return [bool(rank == self.dim) for rank in ranks]
 
     def contains_space(self, other: "FloatSubspace") -> bool:
         return self.join(other).dim == self.dim
@@ -131,7 +161,7 @@ class FloatSubspace:
         others = [i for i in range(self.ambient) if i not in indices]
         if self.dim == 0:
             return FloatSubspace.zero(len(indices)), FloatSubspace.zero(len(others))
-        u, s, vt = np.linalg.svd(self.basis[:, indices], full_matrices=True)
+        u, s, vt = svd(self.basis[:, indices], full_matrices=True)
         rank = int(np.sum(s > RANK_TOLERANCE))
         projection = FloatSubspace(vt[:rank], len(indices))
         # the combinations of the basis whose ``indices`` part is dropped as zero:
@@ -142,7 +172,12 @@ class FloatSubspace:
         return projection, FloatSubspace(rest.reshape(-1, len(others)), len(others))
 
     def project(self, indices) -> "FloatSubspace":
-        return self.split(indices)[0]
+        """The first part of :meth:`split`, from the same SVD (the other part not made)."""
+        indices = list(indices)
+        if self.dim == 0:
+            return FloatSubspace.zero(len(indices))
+        _, s, vt = svd(self.basis[:, indices], full_matrices=True)
+        return FloatSubspace(vt[: int(np.sum(s > RANK_TOLERANCE))], len(indices))
 
     def zero_on(self, indices) -> "FloatSubspace":
         return self.split(indices)[1]

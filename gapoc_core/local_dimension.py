@@ -71,6 +71,7 @@ import numpy as np
 from .floating import RANK_TOLERANCE
 from .motion import (FARTHEST, MOTION_SEED, FloatPose, closure_jacobian, closure_residual,
                      project_onto_closure)
+from .small_linalg import least_squares, singular_values, svd
 
 __all__ = ["SCALES", "SINGULAR_SHARE", "LocalDimension", "local_dimension", "jacobian_rank"]
 
@@ -129,7 +130,7 @@ class LocalDimension:
 
 def jacobian_rank(jacobian: np.ndarray, share: float = RANK_TOLERANCE):
     """``(rank, s, u, vt)`` of a closure Jacobian: singular values above ``share`` × max(1, σ₁)."""
-    u, s, vt = np.linalg.svd(jacobian, full_matrices=True)
+    u, s, vt = svd(jacobian, full_matrices=True)
     rank = int(np.sum(s > share * max(1.0, s[0] if s.size else 1.0)))
     return rank, s, u, vt
 
@@ -168,8 +169,8 @@ def _count(large, small):
     inverse; the count is clear where every other share lies outside
     :data:`_LOST_SHARE` and its inverse (or its value is noise).
     """
-    s_large = np.linalg.svd(large, compute_uv=False)
-    s_small = np.linalg.svd(small, compute_uv=False)
+    s_large = singular_values(large)
+    s_small = singular_values(small)
     top = max(s_small[0] if s_small.size else 0.0, 1e-300)
     size = min(s_large.size, s_small.size)
     shares = tuple(float(s_small[k] / max(s_large[k], 1e-300)) for k in range(size))
@@ -229,7 +230,7 @@ def _deflated_newton(pose, flat, frame):
         if norm < 1e-14 or norm > 10 * best_norm:
             break
         # the tangent directions have (finite-difference) zero singular values: cut them
-        step, *_ = np.linalg.lstsq(jacobian, -values, rcond=RANK_TOLERANCE)
+        step = least_squares(jacobian, -values, RANK_TOLERANCE)
         flat = flat + step
     return best, best_norm
 
@@ -322,7 +323,7 @@ def local_dimension(pose: FloatPose, *, scales=SCALES, seed: int = MOTION_SEED,
     refined, tangent, residual = _deflate(pose, start, rank, u, vt)
     if tangent.shape[0] != dimension or residual > _CLOSED:
         # the deflated space disagrees with the count: read the sampled directions
-        _, _, sample_vt = np.linalg.svd(small, full_matrices=False)
+        _, _, sample_vt = svd(small)
         return LocalDimension(first_order, dimension, sample_vt[:dimension],
                               "sampled (tangent from the samples)", False, shares, pose)
     return LocalDimension(first_order, dimension, tangent, "sampled, deflated tangent",

@@ -44,6 +44,7 @@ from .floating import RANK_TOLERANCE
 from .loop_kinematics import (JointLayout, JointMotions, axis_matrices, cross_rows,
                               joint_layout, joint_motions, joint_twists, loop_jacobian,
                               loop_residual)
+from .small_linalg import least_squares, svd
 
 __all__ = [
     "cross_rows",
@@ -299,7 +300,7 @@ def close_loops(pose: FloatPose, share=None) -> FloatPose:
         residual = loop_residual(state)
         if np.linalg.norm(residual) < _NEWTON_TOLERANCE:
             return _with_angles(pose, flat)
-        step, *_ = np.linalg.lstsq(loop_jacobian(layout, state), -residual, rcond=share)
+        step = least_squares(loop_jacobian(layout, state), -residual, share)
         flat = flat + step
         if not np.all(np.isfinite(flat)):
             break
@@ -330,7 +331,7 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
         best = min(best, norm)
         # directions with singular values below this share are not stepped along:
         # near a rank drop they would send the step far off
-        step, *_ = np.linalg.lstsq(loop_jacobian(layout, state), -residual, rcond=share)
+        step = least_squares(loop_jacobian(layout, state), -residual, share)
         flat = flat + step
     current = loop_residual(joint_motions(layout, flat))
     return flat, float(np.linalg.norm(current))
@@ -339,7 +340,7 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
 def _null_space(matrix):
     if matrix.shape[0] == 0:
         return np.eye(matrix.shape[1])
-    _, s, vt = np.linalg.svd(matrix)
+    _, s, vt = svd(matrix, full_matrices=True)
     rank = int(np.sum(s > RANK_TOLERANCE * max(1.0, s[0] if s.size else 1.0)))
     return vt[rank:]
 

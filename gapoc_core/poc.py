@@ -162,11 +162,21 @@ def _normal_qualifier(space, names):
     return None
 
 
+def _fitting(space, directions, relation):
+    """For each direction: nonzero, and in the space (``∥``) or normal to it (``⊥``)."""
+    nonzero = [_nonzero(d) for d in directions]
+    batch = getattr(space, "contains_each", None)
+    if relation == "∥" and batch is not None:      # a float space: one batch of SVDs
+        inside = iter(batch([d for d, keep in zip(directions, nonzero) if keep]))
+        return [keep and next(inside) for keep in nonzero]
+    test = space.contains if relation == "∥" else space.orthogonal_to
+    return [keep and test(d) for d, keep in zip(directions, nonzero)]
+
+
 def _pair_qualifier(space, names, relation):
     """``∥◇(X,Y)`` (two directions spanning the plane ``space``) or ``⊥◇(X,Y)``."""
     # each direction is tested against the space once, not once per pair
-    test = space.contains if relation == "∥" else space.orthogonal_to
-    fits = [_nonzero(d) and test(d) for _, _, d in names]
+    fits = _fitting(space, [d for _, _, d in names], relation)
     span = type(space).span
     for (i, (la, _, a)), (j, (lb, _, b)) in combinations(enumerate(names), 2):
         if fits[i] and fits[j] and span([a, b], 3).dim == 2:

@@ -19,20 +19,41 @@ Examples
 
 from __future__ import annotations
 
-from .dof import dof
+from .dof import dof_from_loops
 
 __all__ = ["locked_dof", "choose_actuation", "check_actuation", "base_first_order"]
 
 
-def locked_dof(branch_twists, span, locked=()) -> int:
-    """Yang's DOF of the mechanism with the ``locked`` pairs held still."""
+def locked_dof(branch_twists, span, locked=(), memo=None) -> int:
+    """Yang's DOF of the mechanism with the ``locked`` pairs held still.
+
+    ``memo`` (a dict kept by the caller across calls on the same twists)
+    keeps each branch's span with its locked pairs and each loop's join and
+    meet, so that locking one more pair recomputes only what it changes: the
+    same spans and the same order of joins and meets, hence the same numbers.
+    """
+    memo = {} if memo is None else memo
     locked = set(locked)
     spaces, freedoms = [], []
     for b, twists in enumerate(branch_twists):
-        free = [t for k, t in enumerate(twists) if (b, k) not in locked]
-        spaces.append(span(free, 6))
-        freedoms.append(len(free))
-    return dof(freedoms, spaces)
+        here = tuple(k for k in range(len(twists)) if (b, k) in locked)
+        if (b, here) not in memo:
+            memo[b, here] = span([t for k, t in enumerate(twists) if k not in here], 6)
+        spaces.append(memo[b, here])
+        freedoms.append(len(twists) - len(here))
+    return dof_from_loops(freedoms, _loop_dimensions(spaces, memo))
+
+
+def _loop_dimensions(spaces, memo):
+    """:func:`gapoc.rules.dof.loop_dimensions`, each prefix of spaces met once per memo."""
+    xi, common, prefix = [], spaces[0] if spaces else None, (id(spaces[0]),) if spaces else ()
+    for space in spaces[1:]:
+        prefix += (id(space),)
+        if prefix not in memo:      # the spaces live in the memo: their ids stay theirs
+            memo[prefix] = (common.join(space).dim, common.meet(space))
+        dimension, common = memo[prefix]
+        xi.append(dimension)
+    return xi
 
 
 def base_first_order(branch_twists):
@@ -49,11 +70,12 @@ def choose_actuation(branch_twists, span, candidates=None):
     if candidates is None:
         candidates = base_first_order(branch_twists)
     locked: list = []
-    remaining = locked_dof(branch_twists, span, locked)
+    memo: dict = {}
+    remaining = locked_dof(branch_twists, span, locked, memo)
     for candidate in candidates:
         if remaining == 0:
             break
-        after = locked_dof(branch_twists, span, locked + [candidate])
+        after = locked_dof(branch_twists, span, locked + [candidate], memo)
         if after < remaining:
             locked.append(candidate)
             remaining = after
@@ -63,10 +85,11 @@ def choose_actuation(branch_twists, span, candidates=None):
 def check_actuation(branch_twists, span, actuated):
     """``(valid, reason)`` for a given set of actuated pairs."""
     actuated = list(actuated)
-    mobility = locked_dof(branch_twists, span)
+    memo: dict = {}
+    mobility = locked_dof(branch_twists, span, (), memo)
     if len(set(actuated)) != len(actuated):
         return False, "a pair is listed twice"
-    left = locked_dof(branch_twists, span, actuated)
+    left = locked_dof(branch_twists, span, actuated, memo)
     if left != 0:
         return False, f"locking {len(actuated)} pair(s) leaves F = {left}, not 0"
     if len(actuated) != mobility:

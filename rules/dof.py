@@ -22,19 +22,32 @@ from __future__ import annotations
 
 from functools import reduce
 
-__all__ = ["loop_dimensions", "dof", "dof_from_loops", "over_constraints", "platform_space",
-           "idle_motions"]
+__all__ = ["loop_dimensions", "loops_and_platform", "dof", "dof_from_loops", "over_constraints",
+           "platform_space", "idle_motions"]
 
 
 def loop_dimensions(spaces) -> list[int]:
     """ξ_Lj for the branches in the order given (empty for a serial chain)."""
+    return loops_and_platform(spaces)[0]
+
+
+def loops_and_platform(spaces):
+    """``(loop_dimensions(spaces), platform_space(spaces))`` from one pass: the meets
+    that give each ξ are the ones whose last is the platform's space.
+
+    >>> from gapoc.subspace import Subspace
+    >>> xi, platform = loops_and_platform([Subspace.span([(1, 0, 0), (0, 1, 0)]),
+    ...                                    Subspace.span([(0, 1, 0), (0, 0, 1)])])
+    >>> xi, platform.dim
+    ([3], 1)
+    """
     spaces = list(spaces)
     xi = []
     common = spaces[0] if spaces else None
     for space in spaces[1:]:
         xi.append(common.join(space).dim)
         common = common.meet(space)
-    return xi
+    return xi, common
 
 
 def platform_space(spaces):

@@ -319,10 +319,10 @@ def predict_poc(pattern) -> PredictedPOC:
     classes = rotation_classes(pattern)
     r = direction_rank(pattern, classes)
     trace = [f"rule 1: {len(classes)} rotation class{'es' if len(classes) != 1 else ''} → r^{r}"]
-    atoms = []
+    atoms, after = [], 0        # no atoms: rank 0
     for _, rule in TRANSLATION_RULES:
         for new_atoms, note in rule(pattern):
-            before = atom_rank(pattern, atoms)
+            before = after          # the rank of the atoms so far, found on the last step
             atoms.extend(new_atoms)
             after = atom_rank(pattern, atoms)
             if rule is not prismatic_atoms:
@@ -333,7 +333,7 @@ def predict_poc(pattern) -> PredictedPOC:
             else:
                 trace.append(f"rule 7: {note} {atom_text(pattern, new_atoms[0])} lies in "
                              f"the translations: adds nothing")
-    t = atom_rank(pattern, atoms)
+    t = after
     planar = t == 2 and _is_planar(pattern, atoms, classes)
     spherical = t == 0 and r == 3 and _is_spherical(pattern)
     span = translation_span_rule(r, t, planar=planar, spherical=spherical)

@@ -22,8 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from gapoc.floating import RANK_TOLERANCE, FloatSubspace
-from gapoc.mechanism import Mechanism, branch_pairs, twist
-from gapoc.rules.dof import dof_from_loops, loop_dimensions, platform_space
+from gapoc.mechanism import Mechanism, branch_pairs, integer_twist, twist
+from gapoc.rules.dof import dof_from_loops, loops_and_platform
+from gapoc.small_linalg import svd
 from gapoc.subspace import Subspace
 
 from .branches import generic_reference_point
@@ -39,9 +40,10 @@ def mechanism_numbers(mechanism: Mechanism, span=Subspace.span) -> dict:
     confirmed here, exactly (the tests compare the two).
     """
     o = generic_reference_point(mechanism.branches)
-    spaces = [span([twist(p, o) for p in branch_pairs(b)], 6) for b in mechanism.branches]
-    platform = platform_space(spaces)
-    xi = loop_dimensions(spaces)
+    # on ints where the geometry is whole (a positive multiple of each twist: the same spans)
+    twists = integer_twist if span == Subspace.span else twist
+    spaces = [span([twists(p, o) for p in branch_pairs(b)], 6) for b in mechanism.branches]
+    xi, platform = loops_and_platform(spaces)
     rotations = platform.project((0, 1, 2)).dim
     mobility = dof_from_loops([b.freedom for b in mechanism.branches], xi)
     return {"dim": platform.dim, "rotations": rotations,
@@ -74,7 +76,7 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
         closure[6 * (i - 1):6 * i, :widths[0]] = blocks[0]
         start = sum(widths[:i])
         closure[6 * (i - 1):6 * i, start:start + widths[i]] = -blk
-    _, sv, vt = np.linalg.svd(closure)
+    _, sv, vt = svd(closure, full_matrices=True)
     rank = int(np.sum(sv > RANK_TOLERANCE * max(1.0, sv[0] if sv.size else 1.0)))
     motion = vt[rank:]
     platform = FloatSubspace.span((blocks[0] @ motion[:, :widths[0]].T).T, 6) \

@@ -136,8 +136,26 @@ def test_split_decides_projection_and_kernel_from_one_rank(seed):
     space = FloatSubspace.span(basis)
     projection, kernel = space.split((0, 1, 2))
     assert projection.dim + kernel.dim == space.dim
-    assert space.project((0, 1, 2)).dim == projection.dim
+    assert np.array_equal(space.project((0, 1, 2)).basis, projection.basis)
     assert space.zero_on((0, 1, 2)).dim == kernel.dim
     # every kept kernel vector really is a vector of the space, zero on the part
     for row in kernel.basis:
         assert space.contains(np.concatenate([np.zeros(3), row]))
+
+
+def test_contains_each_decides_as_contains_does():
+    """The batched containment test of the POC read-out against the one-by-one test,
+    on spaces of every dimension and vectors inside, near and outside them."""
+    rng = np.random.default_rng(11)
+    for trial in range(60):
+        ambient = 3 if trial % 2 else 6
+        dim = trial % (ambient + 1)
+        basis = rng.normal(size=(dim, ambient))
+        space = FloatSubspace.span(basis, ambient)
+        inside = rng.normal(size=(3, dim)) @ basis if dim else np.zeros((0, ambient))
+        vectors = list(inside) + list(rng.normal(size=(3, ambient)))
+        vectors += [v + 1e-9 * rng.normal(size=ambient) for v in inside]
+        vectors += [v + 1e-6 * rng.normal(size=ambient) for v in inside]
+        assert space.contains_each(vectors) == [space.contains(v) for v in vectors]
+    assert FloatSubspace.span([(1, 0, 0)]).contains_each([]) == []
+    assert FloatSubspace.span([(1, 0, 0)]).contains_each([(0, 0, 0), (2, 0, 0)]) == [True, True]

@@ -151,6 +151,32 @@ def test_rigid_mechanism_needs_no_actuator():
     assert choose_actuation(rigid, Subspace.span) == ()
 
 
+def _reference_locked_dof(branch_twists, span, locked=()):
+    """Yang's DOF with pairs locked, every span and loop made afresh (no memo)."""
+    spaces = [span([t for k, t in enumerate(twists) if (b, k) not in set(locked)], 6)
+              for b, twists in enumerate(branch_twists)]
+    freedoms = [sum(1 for k in range(len(twists)) if (b, k) not in set(locked))
+                for b, twists in enumerate(branch_twists)]
+    return dof(freedoms, spaces)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_memo_of_locked_dof_changes_no_count(seed):
+    # random float legs (some sharing twists, so that locking matters unevenly); every set
+    # of up to three locked pairs, in one memo, against the DOF made afresh
+    rng = random.Random(seed)
+    shared = [tuple(rng.uniform(-1, 1) for _ in range(6)) for _ in range(3)]
+    legs = [[shared[rng.randrange(3)] if rng.random() < 0.4 else
+             tuple(rng.uniform(-1, 1) for _ in range(6)) for _ in range(rng.randint(2, 5))]
+            for _ in range(rng.randint(2, 4))]
+    pairs = base_first_order(legs)
+    memo = {}
+    for size in range(4):
+        for locked in list(combinations(pairs, size))[:40]:
+            assert locked_dof(legs, FloatSubspace.span, locked, memo) == \
+                _reference_locked_dof(legs, FloatSubspace.span, locked)
+
+
 # --- coupling degree ---------------------------------------------------------
 
 def _brute_kappa(spaces, freedoms, actuated):
