@@ -152,11 +152,14 @@ def span_dim(pattern, descriptors) -> int:
     return direction_rank(pattern, lines)
 
 
-def atom_rank(pattern, atoms) -> int:
+def atom_rank(pattern, atoms, spans=None) -> int:
     """The rank of generic vectors drawn from the named subspaces ``atoms``.
 
     ``min over subsets J of dim(Σ_J) + |atoms − J|`` (generic vectors in
-    given subspaces).
+    given subspaces).  ``spans`` (a dict the caller keeps for one pattern)
+    holds :func:`span_dim` of each set of subspaces met, which depends on the
+    set alone: a rule that adds atoms to a list then finds the sums of the
+    old subsets there.
 
     >>> from gapoc.axis_pattern import parse_key
     >>> p = parse_key("R.R.R|0.0.0|||")
@@ -167,7 +170,15 @@ def atom_rank(pattern, atoms) -> int:
     best = len(atoms)
     for size in range(1, len(atoms) + 1):
         for subset in combinations(range(len(atoms)), size):
-            value = span_dim(pattern, [atoms[i] for i in subset]) + len(atoms) - size
+            chosen = [atoms[i] for i in subset]
+            if spans is None:
+                value = span_dim(pattern, chosen)
+            else:
+                named = frozenset(chosen)
+                if named not in spans:
+                    spans[named] = span_dim(pattern, chosen)
+                value = spans[named]
+            value += len(atoms) - size
             best = min(best, value)
     return best
 

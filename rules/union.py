@@ -319,12 +319,12 @@ def predict_poc(pattern) -> PredictedPOC:
     classes = rotation_classes(pattern)
     r = direction_rank(pattern, classes)
     trace = [f"rule 1: {len(classes)} rotation class{'es' if len(classes) != 1 else ''} → r^{r}"]
-    atoms, after = [], 0        # no atoms: rank 0
+    atoms, after, spans = [], 0, {}     # no atoms: rank 0; the sums of subspaces met
     for _, rule in TRANSLATION_RULES:
         for new_atoms, note in rule(pattern):
             before = after          # the rank of the atoms so far, found on the last step
             atoms.extend(new_atoms)
-            after = atom_rank(pattern, atoms)
+            after = atom_rank(pattern, atoms, spans)
             if rule is not prismatic_atoms:
                 trace.append(f"{note}, t → {after}")
             elif after > before:
