@@ -237,9 +237,28 @@ def _layout(home) -> JointLayout:
     return layout
 
 
+#: the joint motions of the latest poses closed by Newton (:func:`close_loops` found them
+#: there), which the walk, the twists and the Jacobian of that pose ask for next
+_STATES = {}
+_STATES_KEPT = 16
+
+
+def _remember(pose, state):
+    for array in state:         # shared from now on: read only
+        array.flags.writeable = False
+    with _LAYOUTS_LOCK:
+        if len(_STATES) >= _STATES_KEPT:
+            _STATES.pop(next(iter(_STATES)))
+        _STATES[id(pose)] = (pose, state)       # the pose is kept too: its id stays its own
+
+
 def _motions(pose):
     """``(layout, joint motions)`` of ``pose`` at its angles."""
     layout = _layout(pose.home)
+    with _LAYOUTS_LOCK:
+        kept = _STATES.get(id(pose))
+    if kept is not None and kept[0] is pose:
+        return layout, kept[1]
     return layout, joint_motions(layout, np.concatenate(pose.angles))
 
 
@@ -299,7 +318,9 @@ def close_loops(pose: FloatPose, share=None) -> FloatPose:
         state = joint_motions(layout, flat)
         residual = loop_residual(state)
         if np.linalg.norm(residual) < _NEWTON_TOLERANCE:
-            return _with_angles(pose, flat)
+            closed = _with_angles(pose, flat)
+            _remember(closed, state)    # its angles joined again are ``flat``: the same state
+            return closed
         step = least_squares(loop_jacobian(layout, state), -residual, share)
         flat = flat + step
         if not np.all(np.isfinite(flat)):

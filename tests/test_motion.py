@@ -193,6 +193,27 @@ def test_close_loops_returns_to_a_closed_pose(load_example):
     assert np.linalg.norm(closure_residual(closed)) < 1e-12
 
 
+@pytest.mark.parametrize("name", ["3-RPS.json", "3-UPU-translational.json", "sarrus.json"])
+def test_a_closed_pose_keeps_the_joint_motions_newton_found_there(load_example, name):
+    """The state :func:`close_loops` remembers for the pose it returns is the one made
+    afresh from that pose's angles, to the last bit, and is read only."""
+    from gapoc.loop_kinematics import joint_motions
+    from gapoc.motion import _layout, _motions
+
+    pose = _pose(load_example, name)
+    rng = np.random.default_rng(5)
+    disturbed = type(pose)(pose.home, tuple(a + 0.05 * rng.standard_normal(a.shape)
+                                            for a in pose.angles), pose.scale)
+    closed = close_loops(disturbed)
+    _, kept = _motions(closed)
+    fresh = joint_motions(_layout(closed.home), np.concatenate(closed.angles))
+    assert all(np.array_equal(a, b) for a, b in zip(kept, fresh))
+    assert kept is not fresh and not kept.direction.flags.writeable
+    # another pose with the same angles is not the remembered one: made afresh
+    twin = type(closed)(closed.home, closed.angles, closed.scale)
+    assert _motions(twin)[1] is not kept
+
+
 def test_move_parallel_is_deterministic(load_example):
     pose = _pose(load_example, "sarrus.json")
     first, _ = move_parallel(pose)
