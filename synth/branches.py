@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from gapoc.exact import cross, integer_rank, is_zero, sub
 from gapoc.mechanism import branch_pairs, integer_twist, twist, whole
 
-from .instances import build_branch, relations_broken_by_float_motion
+from .instances import build_branch, relations_broken_by_float_motion, relations_broken_each
 from .patterns import parse_key
 
 __all__ = ["BranchRecord", "branch_record", "branch_records", "instance_seed", "branch_numbers",
@@ -167,11 +167,9 @@ def _conditional(pattern, branch, broken) -> bool:
     """
     if _conditional_ok(pattern, broken):
         return True
-    for j in range(pattern.size):
-        still = relations_broken_by_float_motion(pattern, branch, locked=(j,))
-        if _conditional_ok(pattern, still, locked=(j,)):
-            return True
-    return False
+    lockings = [(j,) for j in range(pattern.size)]
+    return any(_conditional_ok(pattern, still, locked=locked) for locked, still in
+               zip(lockings, relations_broken_each(pattern, branch, lockings)))
 
 
 def branch_record(key: str) -> BranchRecord:

@@ -30,7 +30,8 @@ from gapoc.mechanism import Branch, branch_pairs
 from gapoc.motion import move_serial_exactly
 
 __all__ = ["build_branch", "relations_hold", "relations_after_motion",
-           "relations_after_float_motion", "relations_broken_by_float_motion"]
+           "relations_after_float_motion", "relations_broken_by_float_motion",
+           "relations_broken_each"]
 
 
 def build_branch(pattern, rng: random.Random, *, branch_number: int | None = None,
@@ -196,6 +197,25 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
     >>> sorted(relations_broken_by_float_motion(rrrr, branch, locked=(2,)))
     []
     """
+    return relations_broken_each(pattern, branch, [locked], seeds)[0]
+
+
+def relations_broken_each(pattern, branch: Branch, lockings, seeds=(1, 2)) -> list:
+    """:func:`relations_broken_by_float_motion` for each tuple of locked axes in
+    ``lockings``, every pose (seed and locking) moved in one pass.
+
+    The poses are copies of the leg side by side (one pass of
+    :func:`gapoc.loop_kinematics.joint_motions` for all), each with the joint
+    values its seed draws and its locked joints at zero, as one call per
+    locking would move them; each relation is judged on every pose at once.
+
+    >>> import random
+    >>> from gapoc.axis_pattern import parse_key
+    >>> rrrr = parse_key("R.R.R.R|0.0.1.0|||")
+    >>> [sorted(b) for b in relations_broken_each(rrrr, build_branch(rrrr, random.Random(1)),
+    ...                                           [(), (2,)])]
+    [[('parallel', 0)], []]
+    """
     import numpy as np
 
     from gapoc.floating import RANK_TOLERANCE
@@ -205,32 +225,46 @@ def relations_broken_by_float_motion(pattern, branch: Branch, seeds=(1, 2),
     size = 1.0 + max((max(abs(float(x)) for x in p.point) for p in pairs if p.point is not None),
                      default=0.0)
     home = float_pose([pairs], (0, 0, 0), size)
+    lockings = [tuple(locked) for locked in lockings]
+    angles = []                       # seed by seed, a pose for every locking
+    for seed in seeds:
+        rng = np.random.default_rng(seed)
+        drawn = rng.uniform(0.3, 1.2, len(pairs)) * rng.choice((-1, 1), len(pairs))
+        for locked in lockings:
+            values = drawn.copy()
+            values[list(locked)] = 0.0
+            angles.append(values)
+    count, joints = len(angles), len(pairs)
+    moved = pose_joints(FloatPose(home.home * count, tuple(angles), home.scale))
+    directions = (moved.direction / np.linalg.norm(moved.direction, axis=1)[:, None]) \
+        .reshape(count, joints, 3)
+    points = moved.place.reshape(count, joints, 3)
     members = {}
     for i, c in enumerate(pattern.classes):
         members.setdefault(c, []).append(i)
-    broken = set()
-    for seed in seeds:
-        rng = np.random.default_rng(seed)
-        angles = rng.uniform(0.3, 1.2, len(pairs)) * rng.choice((-1, 1), len(pairs))
-        angles[list(locked)] = 0.0
-        moved = pose_joints(FloatPose(home.home, (angles,), home.scale))
-        directions = moved.direction / np.linalg.norm(moved.direction, axis=1)[:, None]
-        points = moved.place
-        for c, axes in members.items():
-            if len(axes) > 1:
-                crossed = cross_rows(directions[axes[1:]], directions[axes[0]])
-                if np.max(np.abs(crossed)) > RANK_TOLERANCE:
-                    broken.add(("parallel", c))
-        for a, b in sorted(pattern.perpendicular):
-            products = directions[members[a]] @ directions[members[b]].T
-            if np.max(np.abs(products)) > RANK_TOLERANCE:
-                broken.add(("perpendicular", (a, b)))
-        for index, group in enumerate(pattern.concurrent):
-            p1, p2 = points[group[0]], points[group[1]]
-            s1, s2 = directions[group[0]], directions[group[1]]
-            n = cross_rows(s1, s2)
-            centre = p1 + (cross_rows(p2 - p1, s2) @ n) / (n @ n) * s1
-            offsets = centre - points[list(group)]
-            if np.max(np.abs(cross_rows(offsets, directions[list(group)]))) > RANK_TOLERANCE:
-                broken.add(("concurrent", index))
-    return frozenset(broken)
+    broken_at = [set() for _ in range(count)]       # pose by pose
+
+    def mark(relation, values):       # values: per pose, the sizes that must all vanish
+        for k in np.flatnonzero(np.max(np.abs(values.reshape(count, -1)), axis=1)
+                                > RANK_TOLERANCE):
+            broken_at[k].add(relation)
+
+    for c, axes in members.items():
+        if len(axes) > 1:
+            mark(("parallel", c),
+                 cross_rows(directions[:, axes[1:]], directions[:, axes[0]][:, None]))
+    for a, b in sorted(pattern.perpendicular):
+        mark(("perpendicular", (a, b)),
+             np.einsum("kij,klj->kil", directions[:, members[a]], directions[:, members[b]]))
+    for index, group in enumerate(pattern.concurrent):
+        p1, p2 = points[:, group[0]], points[:, group[1]]
+        s1, s2 = directions[:, group[0]], directions[:, group[1]]
+        n = cross_rows(s1, s2)
+        along = np.sum(cross_rows(p2 - p1, s2) * n, axis=1) / np.sum(n * n, axis=1)
+        centre = p1 + along[:, None] * s1
+        offsets = centre[:, None] - points[:, list(group)]
+        mark(("concurrent", index), cross_rows(offsets, directions[:, list(group)]))
+    per_locking = [set() for _ in lockings]
+    for k, found in enumerate(broken_at):
+        per_locking[k % len(lockings)] |= found
+    return [frozenset(found) for found in per_locking]

@@ -219,3 +219,64 @@ def test_other_redundant_right_angles_are_still_dropped():
     assert branch_record(key).persistent
     assert not _essential_alone(key)
     assert _essential_alone("P.P.R|0.1.2|0-2,1-2||")
+
+
+def _broken_one_pose_at_a_time(pattern, branch, seeds=(1, 2), locked=()):
+    """The persistence check as it was written first: each pose moved and judged alone."""
+    import numpy as np
+
+    from gapoc.floating import RANK_TOLERANCE
+    from gapoc.motion import FloatPose, cross_rows, float_pose, pose_joints
+
+    pairs = branch_pairs(branch)
+    size = 1.0 + max((max(abs(float(x)) for x in p.point) for p in pairs if p.point is not None),
+                     default=0.0)
+    home = float_pose([pairs], (0, 0, 0), size)
+    members = {}
+    for i, c in enumerate(pattern.classes):
+        members.setdefault(c, []).append(i)
+    broken = set()
+    for seed in seeds:
+        rng = np.random.default_rng(seed)
+        angles = rng.uniform(0.3, 1.2, len(pairs)) * rng.choice((-1, 1), len(pairs))
+        angles[list(locked)] = 0.0
+        moved = pose_joints(FloatPose(home.home, (angles,), home.scale))
+        directions = moved.direction / np.linalg.norm(moved.direction, axis=1)[:, None]
+        points = moved.place
+        for c, axes in members.items():
+            if len(axes) > 1 and np.max(np.abs(cross_rows(directions[axes[1:]],
+                                                           directions[axes[0]]))) > RANK_TOLERANCE:
+                broken.add(("parallel", c))
+        for a, b in sorted(pattern.perpendicular):
+            if np.max(np.abs(directions[members[a]] @ directions[members[b]].T)) > RANK_TOLERANCE:
+                broken.add(("perpendicular", (a, b)))
+        for index, group in enumerate(pattern.concurrent):
+            p1, p2 = points[group[0]], points[group[1]]
+            s1, s2 = directions[group[0]], directions[group[1]]
+            n = cross_rows(s1, s2)
+            centre = p1 + (cross_rows(p2 - p1, s2) @ n) / (n @ n) * s1
+            offsets = centre - points[list(group)]
+            if np.max(np.abs(cross_rows(offsets, directions[list(group)]))) > RANK_TOLERANCE:
+                broken.add(("concurrent", index))
+    return frozenset(broken)
+
+
+def test_the_persistence_check_of_many_poses_at_once_judges_each_pose_alone():
+    """Every pose of every locking in one pass of the joint motions gives, for a sample
+    of the max-joints 5 enumeration with relations, what each pose judged alone gives."""
+    from gapoc.synth.instances import relations_broken_each
+
+    rng = random.Random(7)
+    related = [k for k in keys(5) if "||" not in k or k.count("|") > 4]
+    checked = 0
+    for key in rng.sample(related, 150):
+        pattern = parse_key(key)
+        branch = build_branch(pattern, random.Random(instance_seed(key)))
+        if branch is None:
+            continue
+        lockings = [()] + [(j,) for j in range(pattern.size)]
+        together = relations_broken_each(pattern, branch, lockings)
+        assert together == [_broken_one_pose_at_a_time(pattern, branch, locked=locked)
+                            for locked in lockings], key
+        checked += 1
+    assert checked > 100
