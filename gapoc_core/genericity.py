@@ -172,22 +172,45 @@ def relations_holding(mechanism) -> frozenset:
 def _relations_of(branches) -> frozenset:
     """:func:`relations_holding` of the branches (kept: the builder and the search ask twice)."""
     mechanism = _Branches(branches)
-    directions, lines, centres, offsets, u_centres = _entities(mechanism)
+    entities = _entities(mechanism)
     out = set()
-    classes = _parallel_classes(directions)
-    for _, keys in classes:
-        out.update(("∥",) + pair for pair in combinations(sorted(keys), 2))
-    for (v1, k1), (v2, k2) in combinations(classes, 2):
+    for _, _, relations in _direction_relations(_parallel_classes(entities[0])):
+        out.update(relations())
+    return frozenset(out | _located_relations(mechanism, entities))
+
+
+def _direction_relations(classes):
+    """The relations of directions, by the parallel classes they are between.
+
+    Yields ``(kind, indices of the classes, relations)``: each parallel class
+    (its pairs), each perpendicular pair of classes, each coplanar triple of
+    classes (triples i < j < k, each pair's cross product made once);
+    ``relations()`` lists the relations between every axis of one class and
+    every axis of the others, as :func:`relations_holding` has them.
+    """
+    keys = [k for _, k in classes]
+    for i, k1 in enumerate(keys):
+        yield "∥", (i,), lambda k1=k1: [("∥",) + pair for pair in combinations(sorted(k1), 2)]
+    for (i, (v1, k1)), (j, (v2, k2)) in combinations(enumerate(classes), 2):
         if _dot(v1, v2) == 0:
-            out.update(("⊥",) + tuple(sorted((x, y))) for x in k1 for y in k2)
-    # the triples i < j < k of classes, each pair's cross product made once
+            yield "⊥", (i, j), lambda k1=k1, k2=k2: [("⊥",) + tuple(sorted((x, y)))
+                                                     for x in k1 for y in k2]
     for j, (v2, k2) in enumerate(classes):
-        for v3, k3 in classes[j + 1:]:
+        for m in range(j + 1, len(classes)):
+            v3, k3 = classes[m]
             n0, n1, n2 = _cross(v2, v3)
-            for v1, k1 in classes[:j]:
+            for i in range(j):
+                v1, k1 = classes[i]
                 if v1[0] * n0 + v1[1] * n1 + v1[2] * n2 == 0:
-                    out.update(("coplanar",) + tuple(sorted((x, y, z)))
-                               for x in k1 for y in k2 for z in k3)
+                    yield "coplanar", (i, j, m), \
+                        lambda k1=k1, k2=k2, k3=k3: [("coplanar",) + tuple(sorted((x, y, z)))
+                                                     for x in k1 for y in k2 for z in k3]
+
+
+def _located_relations(mechanism, entities) -> frozenset:
+    """The relations of lines, centres and offsets (:func:`relations_holding`'s others)."""
+    directions, lines, centres, offsets, u_centres = entities
+    out = set()
     for (k1, (d1, p1)), (k2, (d2, p2)) in combinations(sorted(lines.items()), 2):
         gap = _sub(p2, p1)
         if _zero(_cross(d1, d2)):
@@ -305,6 +328,9 @@ def _stated(plan):
             return bool(sets[0] & sets[1] & sets[2])
         return False
 
+    # what the stated relations of directions depend on (_unstated_directions)
+    holds.group, holds.neighbours = group, neighbours
+
     def lines_at(key):
         """The line roots through a joint centre (a U's, an S's), as stated."""
         if key[0] == "S":
@@ -325,8 +351,36 @@ def unstated_relations(plan, mechanism) -> dict:
     an empty dict means the instance is generic).
     """
     stated = _stated(plan)
-    return {r: "direction" if r[0] in DIRECTION_KINDS else "position"
-            for r in relations_holding(mechanism) if not stated(r)}
+    measured = _Branches(mechanism.branches)
+    entities = _entities(measured)
+    found = _unstated_directions(_parallel_classes(entities[0]), stated)
+    found += [r for r in _located_relations(measured, entities) if not stated(r)]
+    return {r: "direction" if r[0] in DIRECTION_KINDS else "position" for r in found}
+
+
+def _unstated_directions(classes, stated) -> list:
+    """The relations of directions between ``classes`` that ``stated`` does not state.
+
+    A stated relation of directions depends on the stated groups of its axes
+    alone (:func:`_stated`: one group, one ⊥ pair, three directions ⊥ one), so
+    a relation between classes is tested once for each stated group of each
+    class, and only where one fails are the axes' relations listed and tested
+    one by one (three legs of three parallel axes are 27 coplanar triples of
+    axes, one of groups).
+    """
+    group, neighbours = stated.group, stated.neighbours
+    groups = [{group[k] for k in keys} for _, keys in classes]
+
+    def stated_between(kind, which):
+        if kind == "∥":
+            return len(groups[which[0]]) == 1
+        if kind == "⊥":
+            return all(b in neighbours[a] for a in groups[which[0]] for b in groups[which[1]])
+        return all(neighbours[a] & neighbours[b] & neighbours[c] for a in groups[which[0]]
+                   for b in groups[which[1]] for c in groups[which[2]])
+
+    return [r for kind, which, relations in _direction_relations(classes)
+            if not stated_between(kind, which) for r in relations() if not stated(r)]
 
 
 def implies(holds: frozenset, relation: tuple) -> bool:

@@ -222,3 +222,56 @@ def test_coplanar_directions_are_every_coplanar_triple_of_classes():
         found += bool(expected)
         assert {r for r in relations_holding(mechanism) if r[0] == "coplanar"} == expected
     assert found > 30
+
+
+@pytest.mark.parametrize("text", [
+    "3-{-R-R-R-}", "3-{-R∥R∥R-}", "3-{-R-R∥R-}", "3-{-P-R-R-}", "3-{-Pa-R-R-}",
+    "3-{-R⊥P-R-}", "2-{-R-R-R-R-}", "3-{-R-U-}", "3-{-S-R-}", "2-{-P⊥R∥R∥R-}"])
+def test_unstated_relations_test_stated_groups_once_and_find_the_same(text):
+    """:func:`unstated_relations` tests a stated relation of directions once per stated
+    groups, not per axis; it finds what testing every measured relation finds, on draws of
+    small integer axes (parallel classes, right angles and coplanar triples everywhere)
+    read against the plan of ``text`` and against the plans of two stronger structures."""
+    from gapoc.genericity import _stated
+    from gapoc.mechanism import Branch, Joint, Mechanism
+
+    structure = parse_structure(text)
+    plan = plan_structure(structure)
+    rng = random.Random(len(text))
+    compared = nonempty = 0
+    for draw in range(40):
+        mechanism = build_mechanism(structure, seed=draw)
+        # the same joints with small integer directions: relations everywhere
+
+        def axis():
+            while True:
+                v = tuple(rng.randint(-1, 1) for _ in range(3))
+                if any(v):
+                    return v
+        legs = []
+        for branch in mechanism.branches:
+            joints = []
+            for j in branch.joints:
+                if j.type == "U":
+                    joints.append(Joint("U", j.name, axes=(axis(), axis()), point=j.point))
+                elif j.type == "S":
+                    joints.append(j)
+                elif j.type == "Pa":
+                    joints.append(Joint("Pa", j.name, axis=axis(), crank=axis()))
+                else:
+                    joints.append(Joint(j.type, j.name, axis=axis(), point=j.point))
+            legs.append(Branch(branch.name, tuple(joints)))
+        special = Mechanism("special", tuple(legs))
+        for instance in (mechanism, special):
+            stated = _stated(plan)
+            expected = {r for r in relations_holding(instance) if not stated(r)}
+            try:
+                found = unstated_relations(plan, instance)
+            except ValueError:        # a U whose two axes were drawn parallel: no instance
+                continue
+            assert set(found) == expected
+            assert all(level == ("direction" if r[0] in ("∥", "⊥", "coplanar") else
+                                 "position") for r, level in found.items())
+            compared += 1
+            nonempty += bool(expected)
+    assert compared >= 60 and nonempty >= 30
