@@ -61,9 +61,23 @@ def test_empty_and_other_shapes_go_to_numpy():
     assert singular_values(empty).shape == (0,)
 
 
-def test_the_direct_path_is_taken_on_this_numpy():
-    # the point of the module: on the numpy the project installs, LAPACK is called directly
+def test_the_direct_path_is_taken_on_numpy_2():
+    # the point of the module: numpy 2 has the gufuncs (numpy 1 names them otherwise, and
+    # np.linalg is used there)
+    if int(np.__version__.split(".")[0]) < 2:
+        pytest.skip("numpy 1 names its LAPACK gufuncs otherwise: np.linalg is used")
     assert small_linalg._lapack is not None
+
+
+def test_without_the_gufuncs_numpy_itself_is_used(monkeypatch):
+    monkeypatch.setattr(small_linalg, "_lapack", None)
+    matrix = np.random.default_rng(6).normal(size=(5, 4))
+    for a, b in zip(svd(matrix, full_matrices=True), np.linalg.svd(matrix)):
+        assert np.array_equal(a, b)
+    assert np.array_equal(singular_values(matrix), np.linalg.svd(matrix, compute_uv=False))
+    rhs = np.ones(5)
+    assert np.array_equal(least_squares(matrix, rhs, None),
+                          np.linalg.lstsq(matrix, rhs, rcond=None)[0])
 
 
 def test_a_stack_is_decomposed_matrix_by_matrix():
