@@ -25,14 +25,13 @@ from fractions import Fraction
 import numpy as np
 
 from .exact import cross, is_zero, sub
-from .floating import RANK_TOLERANCE, FloatSubspace, singular_gap
+from .floating import RANK_TOLERANCE, FloatSubspace, null_space_rows, singular_gap
 from .local_dimension import local_dimension
 from .mechanism import Mechanism, branch_pairs, direction_names, twist
 from .mechanism_file import exact_json_number, float_written_numbers
 from .motion import (MOTION_SEED, closure_jacobian, closure_residual, float_pose,
                      move_parallel, move_serial_exactly, pose_twists)
 from .poc import InconsistentRecordError, read_poc, record_problems
-from .small_linalg import svd
 from .subspace import Subspace
 from gapoc.rules.actuation import check_actuation, choose_actuation
 from gapoc.rules.coupling import coupling_degree
@@ -190,7 +189,7 @@ def _float_at(mechanism, pairs_per_branch, pose, finite=True):
     gaps.append(singular_gap(jacobian) if jacobian.size else float("inf"))
     result["_gap"] = min(gaps)
     result["_first_order_dof"] = result["dof"]
-    result["_motion"] = _null_space_rows(jacobian, sum(len(t) for t in twists))
+    result["_motion"] = null_space_rows(jacobian)      # the joint rates of the motion
     if finite is None:
         return result, FloatSubspace.span
     result["_jacobian_mobility"] = found.first_order
@@ -218,15 +217,6 @@ def _read_finite_motion(result, found, first_twists):
     result["_motion"] = found.tangent if found.dimension else np.zeros((0, found.tangent.shape[1]))
     result["platform"] = read_poc(platform, result["_names"]).as_dict()
     result["idle_motions"] = idle_motions(found.dimension, platform.dim)
-
-
-def _null_space_rows(jacobian, joints):
-    """Orthonormal rows spanning the null space of the closure Jacobian (joint rates)."""
-    if jacobian.size == 0:
-        return np.eye(joints)
-    _, values, vt = svd(jacobian, full_matrices=True)
-    rank = int(np.sum(values > RANK_TOLERANCE * max(1.0, values[0] if values.size else 1.0)))
-    return vt[rank:]
 
 
 def inactive_axes(motion) -> list:

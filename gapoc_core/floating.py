@@ -20,7 +20,7 @@ import numpy as np
 
 from .small_linalg import row_norms, singular_values, svd
 
-__all__ = ["RANK_TOLERANCE", "FloatSubspace", "numeric_rank", "singular_gap"]
+__all__ = ["RANK_TOLERANCE", "FloatSubspace", "null_space_rows", "numeric_rank", "singular_gap"]
 
 #: A singular value below this (after scaling every vector to unit length)
 #: counts as zero.  The only tolerance gapoc uses for rank decisions.
@@ -42,6 +42,22 @@ def numeric_rank(matrix) -> int:
     """Rank of a float matrix (rows scaled to unit length) with :data:`RANK_TOLERANCE`."""
     matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
     return _orthonormal_rows(matrix).shape[0]
+
+
+def null_space_rows(matrix) -> np.ndarray:
+    """Orthonormal rows spanning the null space of ``matrix``: the right singular vectors
+    past its rank (singular values above :data:`RANK_TOLERANCE` × max(1, σ₁)); every unit
+    row when the matrix has no rows.
+
+    >>> null_space_rows(np.array([[1.0, 0.0, 0.0], [0.0, 1e-12, 0.0]])).shape
+    (2, 3)
+    >>> null_space_rows(np.zeros((0, 2))).tolist()
+    [[1.0, 0.0], [0.0, 1.0]]
+    """
+    if matrix.shape[0] == 0:
+        return np.eye(matrix.shape[1])
+    _, s, vt = svd(matrix, full_matrices=True)
+    return vt[int(np.sum(s > RANK_TOLERANCE * max(1.0, s[0] if s.size else 1.0))):]
 
 
 def singular_gap(matrix) -> float:

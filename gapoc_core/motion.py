@@ -40,11 +40,11 @@ import numpy as np
 
 from .errors import MotionError
 from .exact import add, dot, scale, sub
-from .floating import RANK_TOLERANCE
+from .floating import RANK_TOLERANCE, null_space_rows
 from .loop_kinematics import (JointLayout, JointMotions, axis_matrices, cross_rows,
                               joint_layout, joint_motions, joint_twists, loop_jacobian,
                               loop_residual)
-from .small_linalg import least_squares, svd
+from .small_linalg import least_squares
 
 __all__ = [
     "cross_rows",
@@ -358,14 +358,6 @@ def project_onto_closure(pose: FloatPose, flat, tolerance: float = 1e-15,
     return flat, float(np.linalg.norm(current))
 
 
-def _null_space(matrix):
-    if matrix.shape[0] == 0:
-        return np.eye(matrix.shape[1])
-    _, s, vt = svd(matrix, full_matrices=True)
-    rank = int(np.sum(s > RANK_TOLERANCE * max(1.0, s[0] if s.size else 1.0)))
-    return vt[rank:]
-
-
 def _follow(pose, start, size, direction):
     """The closed pose a walk's step of ``size`` along ``direction`` reaches, or None.
 
@@ -397,7 +389,7 @@ def move_parallel(pose: FloatPose, steps: int = 4, step_size: float = 0.35,
     rng = np.random.default_rng(seed)
     moved = False
     for _ in range(steps):
-        tangent = _null_space(closure_jacobian(pose))
+        tangent = null_space_rows(closure_jacobian(pose))
         if tangent.shape[0] == 0:
             break
         start = np.concatenate(pose.angles)

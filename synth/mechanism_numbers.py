@@ -21,10 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from gapoc.floating import RANK_TOLERANCE, FloatSubspace
+from gapoc.floating import FloatSubspace, null_space_rows
 from gapoc.mechanism import Mechanism, branch_pairs, integer_twist, twist
 from gapoc.rules.dof import dof_from_loops, loops_and_platform
-from gapoc.small_linalg import svd
 from gapoc.subspace import Subspace
 
 from .branches import generic_reference_point
@@ -76,9 +75,7 @@ def float_screen_numbers(mechanism: Mechanism) -> dict:
         closure[6 * (i - 1):6 * i, :widths[0]] = blocks[0]
         start = sum(widths[:i])
         closure[6 * (i - 1):6 * i, start:start + widths[i]] = -blk
-    _, sv, vt = svd(closure, full_matrices=True)
-    rank = int(np.sum(sv > RANK_TOLERANCE * max(1.0, sv[0] if sv.size else 1.0)))
-    motion = vt[rank:]
+    motion = null_space_rows(closure)
     platform = FloatSubspace.span((blocks[0] @ motion[:, :widths[0]].T).T, 6) \
         if motion.size else FloatSubspace.zero(6)
     dim, rotations = platform.dim, platform.project((0, 1, 2)).dim
