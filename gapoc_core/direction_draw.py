@@ -23,7 +23,7 @@ from itertools import combinations
 from .exact import primitive
 from .structure import JOINT_AXES
 
-__all__ = ["cross", "direction_order", "draw_directions", "normal_basis", "random_vector"]
+__all__ = ["Drawn", "cross", "direction_order", "draw_directions", "normal_basis", "random_vector"]
 
 #: draws of one direction before keeping one that has an accidental relation
 LOCAL_TRIES = 12
@@ -120,69 +120,108 @@ def _direction_entities(plan):
     return neighbours, cranks
 
 
-def _fits(key, vector, drawn, neighbours, virtual):
-    """Does ``vector`` for ``key`` have no accidental relation with the directions drawn?"""
-    if key in virtual:
+class Drawn:
+    """The directions drawn so far, with what :func:`_fits` asks of them kept.
+
+    ``vectors`` maps every drawn key to its vector; the ones not virtual are
+    also kept in draw order with, for every pair of them, the normal of their
+    plane (a cross product, made once when the second is drawn) and the ⊥
+    neighbours the pair shares: a new direction is tested against each pair
+    with one dot product.
+
+    >>> drawn = Drawn.of({"a": (1, 0, 0), "b": (0, 1, 0)}, {"a": set(), "b": set(), "c": set()})
+    >>> drawn.pairs
+    [((0, 0, 1), set())]
+    """
+
+    def __init__(self, neighbours, virtual=()):
+        self.neighbours, self.virtual = neighbours, virtual
+        self.vectors = {}
+        self.solid = []         # (key, vector) of the directions not virtual, in draw order
+        self.pairs = []         # (normal of the pair's plane, ⊥ neighbours both have)
+
+    @classmethod
+    def of(cls, vectors, neighbours, virtual=()):
+        """The state after drawing ``vectors`` (a dict, in its order)."""
+        drawn = cls(neighbours, virtual)
+        for key, vector in vectors.items():
+            drawn.add(key, vector)
+        return drawn
+
+    def add(self, key, vector):
+        self.vectors[key] = vector
+        if key in self.virtual:
+            return
+        mine = self.neighbours[key]
+        self.pairs.extend((cross(v, vector), self.neighbours[k] & mine) for k, v in self.solid)
+        self.solid.append((key, vector))
+
+
+def _fits(key, vector, drawn):
+    """Does ``vector`` for ``key`` have no accidental relation with the directions
+    ``drawn`` (a :class:`Drawn` without ``key``): parallel to one, ⊥ one that is not its
+    stated neighbour, coplanar with two that share no ⊥ neighbour with it?"""
+    if key in drawn.virtual:
         return True
-    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
-    for k, v in others:
-        if not any(cross(vector, v)):
+    neighbours = drawn.neighbours
+    mine = neighbours[key]
+    x, y, z = vector
+    for k, (a, b, c) in drawn.solid:
+        if y * c == z * b and z * a == x * c and x * b == y * a:
             return False
-        if _dot(vector, v) == 0 and k not in neighbours[key] and key not in neighbours[k]:
+        if x * a + y * b + z * c == 0 and k not in mine and key not in neighbours[k]:
             return False
-    for (k1, v1), (k2, v2) in combinations(others, 2):
-        if _det(vector, v1, v2) == 0 and not (neighbours[key] & neighbours[k1] & neighbours[k2]):
+    for (a, b, c), shared in drawn.pairs:
+        if x * a + y * b + z * c == 0 and not (mine & shared):
             return False
     return True
 
 
-def _doomed(key, basis, drawn, neighbours, virtual):
+def _doomed(key, basis, drawn):
     """Does every non-zero vector of ``basis``'s span fail :func:`_fits`?
 
     True when one of the relations :func:`_fits` refuses holds on the whole span
     (the relations drawn so far force it): parallel to a drawn direction (a
     one-vector span along it), ⊥ one, or coplanar with two.
 
-    >>> _doomed("c", ((0, 0, 1),), {"a": (1, 0, 0)}, {"a": set(), "c": set()}, ())
+    >>> _doomed("c", ((0, 0, 1),), Drawn.of({"a": (1, 0, 0)}, {"a": set(), "c": set()}))
     True
-    >>> _doomed("c", ((0, 1, 0), (0, 0, 1)), {"a": (1, 1, 0)}, {"a": set(), "c": set()}, ())
+    >>> _doomed("c", ((0, 1, 0), (0, 0, 1)), Drawn.of({"a": (1, 1, 0)}, {"a": set(), "c": set()}))
     False
     """
-    if key in virtual:
+    if key in drawn.virtual:
         return False
-    others = [(k, v) for k, v in drawn.items() if k not in virtual and k != key]
-    for k, v in others:
+    neighbours = drawn.neighbours
+    mine = neighbours[key]
+    for k, v in drawn.solid:
         if len(basis) == 1 and not any(cross(basis[0], v)):
             return True
-        if (k not in neighbours[key] and key not in neighbours[k]
-                and all(_dot(b, v) == 0 for b in basis)):
+        if k not in mine and key not in neighbours[k] and all(_dot(b, v) == 0 for b in basis):
             return True
-    for (k1, v1), (k2, v2) in combinations(others, 2):
-        if not (neighbours[key] & neighbours[k1] & neighbours[k2]):
-            normal = cross(v1, v2)
-            if all(_dot(b, normal) == 0 for b in basis):
-                return True
+    for normal, shared in drawn.pairs:
+        if not (mine & shared) and all(_dot(b, normal) == 0 for b in basis):
+            return True
     return False
 
 
-def _fitting_vector(key, basis, drawn, neighbours, virtual, rng):
-    """A random vector of ``basis``'s span that :func:`_fits`, in at most
-    :data:`LOCAL_TRIES` draws (else the last one drawn).
+def _fitting_vector(key, basis, drawn, rng):
+    """A random vector of ``basis``'s span that :func:`_fits` ``drawn`` (a :class:`Drawn`),
+    in at most :data:`LOCAL_TRIES` draws (else the last one drawn).
 
     When the first draw fails and every vector of the span would
     (:func:`_doomed`), the other draws are only taken from ``rng``, not
     tested: the same stream and the same vector as testing each.
     """
     candidate = random_vector(basis, rng, DIRECTION_BOUND)
-    if _fits(key, candidate, drawn, neighbours, virtual):
+    if _fits(key, candidate, drawn):
         return candidate
-    if _doomed(key, basis, drawn, neighbours, virtual):
+    if _doomed(key, basis, drawn):
         for _ in range(LOCAL_TRIES - 1):
             coefficients = _nonzero_coefficients(len(basis), rng, DIRECTION_BOUND)
         return _combination(coefficients, basis)
     for _ in range(LOCAL_TRIES - 1):
         candidate = random_vector(basis, rng, DIRECTION_BOUND)
-        if _fits(key, candidate, drawn, neighbours, virtual):
+        if _fits(key, candidate, drawn):
             break
     return candidate
 
@@ -229,17 +268,18 @@ def direction_order(plan, rng=None, named_first=False):
 
 def draw_directions(plan, order, rng):
     neighbours, cranks = _direction_entities(plan)
-    drawn = {}
+    drawn = Drawn(neighbours, plan.virtual)
     for root in order:
-        rows = [drawn[n] for n in neighbours[root] if n in drawn]
+        rows = [drawn.vectors[n] for n in neighbours[root] if n in drawn.vectors]
         basis = normal_basis(rows)
         if not basis:
             return None, None, ("the perpendicular relations cannot all hold in space "
                                 f"(nothing is left for {plan.name(root)})")
-        drawn[root] = _fitting_vector(root, basis, drawn, neighbours, plan.virtual, rng)
+        drawn.add(root, _fitting_vector(root, basis, drawn, rng))
+    directions = dict(drawn.vectors)
     crank_vectors = {}
     for key, pivot in cranks:
-        basis = normal_basis([drawn[pivot]])
-        crank_vectors[key] = _fitting_vector(key, basis, {**drawn, **crank_vectors}, neighbours,
-                                             plan.virtual, rng)
-    return drawn, crank_vectors, None
+        basis = normal_basis([directions[pivot]])
+        crank_vectors[key] = _fitting_vector(key, basis, drawn, rng)
+        drawn.add(key, crank_vectors[key])
+    return directions, crank_vectors, None

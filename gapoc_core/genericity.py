@@ -41,6 +41,8 @@ import math
 from functools import lru_cache
 from itertools import combinations
 
+import numpy as np
+
 from .structure import axis_table, joint_name
 
 __all__ = ["relations_holding", "unstated_relations", "implies", "describe", "DIRECTION_KINDS"]
@@ -141,7 +143,38 @@ def _through_one_point(first, second, third):
 
 
 def _parallel_classes(directions):
-    """Keys grouped by measured direction (up to sign): ``[(vector, [keys])]``."""
+    """Keys grouped by measured direction (up to sign): ``[(vector, [keys])]``, the classes
+    in the order of their first key, each with that key's vector.
+
+    >>> _parallel_classes({"a": (1, 2, 0), "b": (0, 0, 3), "c": (-2, -4, 0)})
+    [((1, 2, 0), ['a', 'c']), ((0, 0, 3), ['b'])]
+    """
+    classes, by_line = [], {}
+    for key, v in directions.items():
+        line = _line(v)
+        if line is None:            # a zero vector is parallel to every class: the first
+            return _parallel_classes_pairwise(directions)
+        if line in by_line:
+            by_line[line][1].append(key)
+        else:
+            by_line[line] = (v, [key])
+            classes.append(by_line[line])
+    return classes
+
+
+def _line(v):
+    """The integer vector ``v`` divided by the gcd of its entries, its first non-zero entry
+    made positive: one value for all vectors parallel to it (None for the zero vector)."""
+    g = math.gcd(*v)
+    if g == 0:
+        return None
+    if (v[0] or v[1] or v[2]) < 0:
+        g = -g
+    return (v[0] // g, v[1] // g, v[2] // g)
+
+
+def _parallel_classes_pairwise(directions):
+    """:func:`_parallel_classes` by cross products, each key against every class so far."""
     classes = []
     for key, v in directions.items():
         for vector, keys in classes:
@@ -179,32 +212,86 @@ def _relations_of(branches) -> frozenset:
     return frozenset(out | _located_relations(mechanism, entities))
 
 
+#: the largest entry for which the vectorised tests are exact in int64: a triple
+#: product of such vectors is below 6 · 2⁶⁰ < 2⁶³
+_INT64_SAFE = 2 ** 20
+
+
+def _small(vectors) -> bool:
+    return max(abs(x) for v in vectors for x in v) < _INT64_SAFE
+
+
+def perpendicular_pairs(vectors) -> list:
+    """The pairs ``(i, j)``, i < j, of integer vectors with a zero dot product, in
+    ``combinations`` order: exact (int64 within :data:`_INT64_SAFE`, else Python ints).
+
+    >>> perpendicular_pairs([(1, 0, 0), (0, 1, 0), (1, 1, 0)])
+    [(0, 1)]
+    """
+    if len(vectors) < 2:
+        return []
+    if not _small(vectors):
+        return [(i, j) for (i, v1), (j, v2) in combinations(enumerate(vectors), 2)
+                if _dot(v1, v2) == 0]
+    rows = np.array(vectors, dtype=np.int64)
+    i, j = np.nonzero(np.triu((rows @ rows.T) == 0, 1))
+    return list(zip(i.tolist(), j.tolist()))
+
+
+def coplanar_triples(vectors) -> list:
+    """The triples ``(i, j, m)``, i < j < m, of integer vectors in one plane, ordered by
+    ``(j, m, i)``: exact (int64 within :data:`_INT64_SAFE`, else Python ints).
+
+    >>> coplanar_triples([(1, 0, 0), (0, 1, 0), (1, 1, 0), (0, 0, 1)])
+    [(0, 1, 2)]
+    """
+    count = len(vectors)
+    if count < 3:
+        return []
+    if not _small(vectors):
+        out = []
+        for j in range(count):
+            for m in range(j + 1, count):
+                normal = _cross(vectors[j], vectors[m])
+                out += [(i, j, m) for i in range(j) if _dot(vectors[i], normal) == 0]
+        return out
+    rows = np.array(vectors, dtype=np.int64)
+    x, y, z = rows[:, 0], rows[:, 1], rows[:, 2]
+    normals = np.stack([np.multiply.outer(y, z) - np.multiply.outer(z, y),
+                        np.multiply.outer(z, x) - np.multiply.outer(x, z),
+                        np.multiply.outer(x, y) - np.multiply.outer(y, x)], axis=-1)
+    products = np.einsum("ik,jmk->jmi", rows, normals)
+    j, m, i = np.nonzero((products == 0) & _ordered(count))
+    return list(zip(i.tolist(), j.tolist(), m.tolist()))
+
+
+@lru_cache(maxsize=64)
+def _ordered(count):
+    """The mask of index triples ``[j, m, i]`` with i < j < m."""
+    j, m, i = np.indices((count, count, count))
+    return (i < j) & (j < m)
+
+
 def _direction_relations(classes):
     """The relations of directions, by the parallel classes they are between.
 
     Yields ``(kind, indices of the classes, relations)``: each parallel class
     (its pairs), each perpendicular pair of classes, each coplanar triple of
-    classes (triples i < j < k, each pair's cross product made once);
-    ``relations()`` lists the relations between every axis of one class and
-    every axis of the others, as :func:`relations_holding` has them.
+    classes (:func:`coplanar_triples`' order); ``relations()`` lists the
+    relations between every axis of one class and every axis of the others, as
+    :func:`relations_holding` has them.
     """
     keys = [k for _, k in classes]
+    vectors = [v for v, _ in classes]
     for i, k1 in enumerate(keys):
         yield "∥", (i,), lambda k1=k1: [("∥",) + pair for pair in combinations(sorted(k1), 2)]
-    for (i, (v1, k1)), (j, (v2, k2)) in combinations(enumerate(classes), 2):
-        if _dot(v1, v2) == 0:
-            yield "⊥", (i, j), lambda k1=k1, k2=k2: [("⊥",) + tuple(sorted((x, y)))
-                                                     for x in k1 for y in k2]
-    for j, (v2, k2) in enumerate(classes):
-        for m in range(j + 1, len(classes)):
-            v3, k3 = classes[m]
-            n0, n1, n2 = _cross(v2, v3)
-            for i in range(j):
-                v1, k1 = classes[i]
-                if v1[0] * n0 + v1[1] * n1 + v1[2] * n2 == 0:
-                    yield "coplanar", (i, j, m), \
-                        lambda k1=k1, k2=k2, k3=k3: [("coplanar",) + tuple(sorted((x, y, z)))
-                                                     for x in k1 for y in k2 for z in k3]
+    for i, j in perpendicular_pairs(vectors):
+        yield "⊥", (i, j), lambda k1=keys[i], k2=keys[j]: [("⊥",) + tuple(sorted((x, y)))
+                                                           for x in k1 for y in k2]
+    for i, j, m in coplanar_triples(vectors):
+        yield "coplanar", (i, j, m), \
+            lambda k1=keys[i], k2=keys[j], k3=keys[m]: [("coplanar",) + tuple(sorted((x, y, z)))
+                                                        for x in k1 for y in k2 for z in k3]
 
 
 def _located_relations(mechanism, entities) -> frozenset:
@@ -218,11 +305,16 @@ def _located_relations(mechanism, entities) -> frozenset:
                 out.add(("coaxial", k1, k2))
         elif _dot(gap, _cross(d1, d2)) == 0:
             out.add(("meet", k1, k2))
-    meets = {frozenset(r[1:]) for r in out if r[0] == "meet"}
-    for k1, k2, k3 in combinations(sorted(lines), 3):
-        if {frozenset((k1, k2)), frozenset((k1, k3)), frozenset((k2, k3))} <= meets and \
-                _through_one_point(lines[k1], lines[k2], lines[k3]):
-            out.add(("concurrent", k1, k2, k3))
+    # three lines that meet pairwise: a third line met by both of a meeting pair
+    met = {}
+    for r in out:
+        if r[0] == "meet":
+            met.setdefault(r[1], set()).add(r[2])
+    for k1, later in met.items():
+        for k2 in later:
+            for k3 in later & met.get(k2, set()):
+                if _through_one_point(lines[k1], lines[k2], lines[k3]):
+                    out.add(("concurrent", k1, k2, k3))
     for (s1, c1), (s2, c2) in combinations(sorted(centres.items()), 2):
         if c1 == c2:
             out.add(("same", s1, s2))
@@ -364,23 +456,33 @@ def _unstated_directions(classes, stated) -> list:
     A stated relation of directions depends on the stated groups of its axes
     alone (:func:`_stated`: one group, one ⊥ pair, three directions ⊥ one), so
     a relation between classes is tested once for each stated group of each
-    class, and only where one fails are the axes' relations listed and tested
-    one by one (three legs of three parallel axes are 27 coplanar triples of
-    axes, one of groups).
+    class, and only where one fails are the axes' relations listed, each judged
+    by its groups (three legs of three parallel axes are 27 coplanar triples of
+    axes, one of groups).  The relations come in :func:`_direction_relations`'
+    order: parallel pairs, ⊥ pairs, coplanar triples.
     """
     group, neighbours = stated.group, stated.neighbours
-    groups = [{group[k] for k in keys} for _, keys in classes]
-
-    def stated_between(kind, which):
-        if kind == "∥":
-            return len(groups[which[0]]) == 1
-        if kind == "⊥":
-            return all(b in neighbours[a] for a in groups[which[0]] for b in groups[which[1]])
-        return all(neighbours[a] & neighbours[b] & neighbours[c] for a in groups[which[0]]
-                   for b in groups[which[1]] for c in groups[which[2]])
-
-    return [r for kind, which, relations in _direction_relations(classes)
-            if not stated_between(kind, which) for r in relations() if not stated(r)]
+    vectors = [v for v, _ in classes]
+    keys = [k for _, k in classes]
+    groups = [tuple({group[k]: None for k in ks}) for ks in keys]
+    found = []
+    for ks, gs in zip(keys, groups):
+        if len(gs) > 1:
+            found += [("∥",) + pair for pair in combinations(sorted(ks), 2)
+                      if group[pair[0]] != group[pair[1]]]
+    for i, j in perpendicular_pairs(vectors):
+        if not all(b in neighbours[a] for a in groups[i] for b in groups[j]):
+            found += [("⊥",) + tuple(sorted((x, y))) for x in keys[i] for y in keys[j]
+                      if group[y] not in neighbours[group[x]]]
+    shared = {}         # (j, m): the ⊥ neighbours of each pair of their groups
+    for i, j, m in coplanar_triples(vectors):
+        if (j, m) not in shared:
+            shared[j, m] = [neighbours[b] & neighbours[c] for b in groups[j] for c in groups[m]]
+        if not all(neighbours[a] & pair for a in groups[i] for pair in shared[j, m]):
+            found += [("coplanar",) + tuple(sorted((x, y, z)))
+                      for x in keys[i] for y in keys[j] for z in keys[m]
+                      if not neighbours[group[x]] & neighbours[group[y]] & neighbours[group[z]]]
+    return found
 
 
 def implies(holds: frozenset, relation: tuple) -> bool:

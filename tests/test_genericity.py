@@ -275,3 +275,81 @@ def test_unstated_relations_test_stated_groups_once_and_find_the_same(text):
             compared += 1
             nonempty += bool(expected)
     assert compared >= 60 and nonempty >= 30
+
+
+def _small_vectors(rng, count):
+    out = []
+    while len(out) < count:
+        v = tuple(rng.randint(-2, 2) for _ in range(3))
+        if any(v):
+            out.append(v)
+    return out
+
+
+def test_the_vectorised_pair_and_triple_tests_are_the_plain_ones():
+    """:func:`perpendicular_pairs` and :func:`coplanar_triples` in int64 give the pairs and
+    triples (in their order) of the plain loops, and of the Python-int path they take on
+    large entries (the same vectors scaled past the int64 bound: the same relations)."""
+    from itertools import combinations
+
+    from gapoc.genericity import _INT64_SAFE, _cross, _dot, coplanar_triples, perpendicular_pairs
+
+    rng = random.Random(3)
+    seen_pairs = seen_triples = 0
+    for _ in range(150):
+        vectors = _small_vectors(rng, rng.randint(0, 14))
+        big = [tuple(x * 2 * _INT64_SAFE for x in v) for v in vectors]
+        pairs = [(i, j) for (i, v1), (j, v2) in combinations(enumerate(vectors), 2)
+                 if _dot(v1, v2) == 0]
+        triples = sorted(((i, j, m) for i, j, m in combinations(range(len(vectors)), 3)
+                          if _dot(vectors[i], _cross(vectors[j], vectors[m])) == 0),
+                         key=lambda t: (t[1], t[2], t[0]))
+        assert perpendicular_pairs(vectors) == perpendicular_pairs(big) == pairs
+        assert coplanar_triples(vectors) == coplanar_triples(big) == triples
+        seen_pairs += bool(pairs)
+        seen_triples += bool(triples)
+    assert seen_pairs > 80 and seen_triples > 80
+
+
+def test_parallel_classes_by_line_are_the_pairwise_classes():
+    from gapoc.genericity import _parallel_classes, _parallel_classes_pairwise
+
+    rng = random.Random(4)
+    merged = 0
+    for _ in range(200):
+        vectors = [tuple(rng.randint(-1, 1) or 1 for _ in range(2)) + (rng.randint(-1, 1),)
+                   for _ in range(rng.randint(1, 12))]
+        scales = [rng.choice((-3, -1, 1, 2)) for _ in vectors]      # parallel, not equal
+        directions = {("a", 0, i): tuple(k * x for x in v)
+                      for i, (k, v) in enumerate(zip(scales, vectors))}
+        classes = _parallel_classes(directions)
+        assert classes == _parallel_classes_pairwise(directions)
+        merged += len(classes) < len(directions)
+    assert merged > 100
+    zero = {"x": (1, 0, 0), "y": (0, 0, 0), "z": (0, 1, 0)}        # the pairwise rule's answer
+    assert _parallel_classes(zero) == [((1, 0, 0), ["x", "y"]), ((0, 1, 0), ["z"])]
+
+
+@pytest.mark.parametrize("text", ["3-{-R-R∥R-}", "3-{-R⊥P-R-}", "2-{-P⊥R∥R∥R-}",
+                                  "3-{-Pa-R-R-}"])
+def test_unstated_directions_come_in_the_order_of_the_measured_relations(text):
+    """The builder counts problems in the order the relations are found (ties in its
+    message go to the first): the unstated relations of directions are the measured
+    relations filtered, in :func:`_direction_relations`' order, not merely the same set."""
+    from gapoc import genericity
+
+    plan = plan_structure(parse_structure(text))
+    stated = genericity._stated(plan)
+    rng = random.Random(9)
+    listed = 0
+    for draw in range(30):
+        mechanism = build_mechanism(parse_structure(text), seed=draw)
+        directions = genericity._entities(genericity._Branches(mechanism.branches))[0]
+        directions = {k: tuple(rng.randint(-1, 1) or 1 for _ in range(3))
+                      if rng.random() < 0.5 else v for k, v in directions.items()}
+        classes = genericity._parallel_classes(directions)
+        expected = [r for _, _, relations in genericity._direction_relations(classes)
+                    for r in relations() if not stated(r)]
+        assert genericity._unstated_directions(classes, stated) == expected
+        listed += len(expected)
+    assert listed > 50
