@@ -4,10 +4,11 @@ One workload, run by the current code and by ``--baseline``'s (installed as
 by :mod:`bench_against_commit`) one after the other, each cold (a fresh
 ``GAPOC_CACHE``): the branch library of ``--target`` at ``--max-joints``, then
 the mixed assembly search of ``--sample`` of its class multisets (a fixed
-random sample, seed 0).  Every call of ``build_mechanism`` and of the bare
-draw ``draw_instance`` is recorded (structure, seed, the mechanism's repr), and
-each side prints the seconds of both stages and a hash of the record: equal
-hashes mean the two builders drew the same instances.
+random sample, seed 0).  Every call of ``build_mechanism`` (structure, seed, the
+mechanism's repr) and every verdict of the bare-draw screen ``mobility_short_of``
+(structure, seed, verdict) is recorded, and each side prints the seconds of both
+stages and a hash of the record: equal hashes mean the two builders drew the same
+instances and the screen refused the same options.
 
     python bench/bench_builds.py --baseline c35656c --target 2T1R --sample 40
 """
@@ -36,7 +37,7 @@ def workload(target: str, max_joints: int, sample: int) -> dict:
     from gapoc.notation_printer import format_structure
 
     record = []
-    build, draw = builder.build_mechanism, builder.draw_instance
+    build, screen = builder.build_mechanism, draw_screen.mobility_short_of
 
     def recorded_build(structure, *, seed=0, name=None):
         text = structure if isinstance(structure, str) else format_structure(structure)
@@ -48,13 +49,13 @@ def workload(target: str, max_joints: int, sample: int) -> dict:
         record.append(f"{text}|{seed}|{mechanism!r}")
         return mechanism
 
-    def recorded_draw(structure, seed=0, clean=True):
-        mechanism = draw(structure, seed, clean)
-        record.append(f"draw {format_structure(structure)}|{seed}|{mechanism!r}")
-        return mechanism
+    def recorded_screen(structure, seed, leg_dims, dimension):
+        short = screen(structure, seed, leg_dims, dimension)
+        record.append(f"screen {format_structure(structure)}|{seed}|{short}")
+        return short
 
-    builder.build_mechanism, builder.draw_instance = recorded_build, recorded_draw
-    draw_screen.draw_instance = recorded_draw
+    builder.build_mechanism = recorded_build
+    draw_screen.mobility_short_of = recorded_screen
     from gapoc.synth.library import build_library
     from gapoc.synth.mixed import mixed_leg_sets
     from gapoc.synth.mixed_search import MixedTask, evaluate_mixed

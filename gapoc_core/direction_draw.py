@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from itertools import combinations
 
 from .exact import primitive
@@ -38,8 +39,19 @@ def random_vector(basis, rng, bound):
 
 
 def _combination(coefficients, basis):
-    """The primitive integer vector ``Σ cᵢ bᵢ`` (not zero: some cᵢ is not, the bᵢ independent)."""
-    return primitive(tuple(sum(c * b[i] for c, b in zip(coefficients, basis)) for i in range(3)))
+    """The primitive integer vector ``Σ cᵢ bᵢ`` (not zero: some cᵢ is not, the bᵢ independent):
+    :func:`~gapoc.exact.primitive` of the sum, on integers.
+
+    >>> _combination([2, -1], [(1, 0, 3), (0, 2, 0)])
+    (1, -1, 3)
+    """
+    x = y = z = 0
+    for c, (b0, b1, b2) in zip(coefficients, basis):
+        x, y, z = x + c * b0, y + c * b1, z + c * b2
+    g = math.gcd(x, y, z)
+    if (x or y or z) < 0:           # the first entry that is not zero made positive
+        g = -g
+    return (x // g, y // g, z // g)
 
 
 def _nonzero_coefficients(count, rng, bound):

@@ -33,7 +33,7 @@ from .notation_printer import format_structure
 from .genericity import DIRECTION_KINDS, describe, implies, relations_holding, unstated_relations
 from .structure import JOINT_AXES, Conflict, Structure, joint_name, plan_structure
 
-__all__ = ["build_mechanism", "draw_instance"]
+__all__ = ["build_mechanism", "clean_draw_shows", "draw_instance"]
 
 #: draws of the whole geometry before giving up on a generic instance
 _ATTEMPTS = 60
@@ -290,6 +290,30 @@ def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Me
     mechanism, found = _accidental(plan, geometry, pitches) if clean else \
         (_mechanism(plan, *geometry, pitches, "draw"), None)
     return None if found else mechanism
+
+
+def clean_draw_shows(structure: Structure, seed: int, test) -> bool:
+    """Whether the bare draw :func:`draw_instance` makes of ``structure`` (``seed``) is clean
+    and ``test(draw)`` holds: ``draw_instance(structure, seed) is not None and test(it)``,
+    with the genericity check (the costly part) made only when the test holds.
+
+    >>> ranked = lambda m: len(m.branches) == 1
+    >>> clean_draw_shows(parse_structure("R-R; 1⊥2"), 2, ranked)
+    True
+    """
+    try:
+        plan = plan_structure(structure)
+    except Conflict:
+        return False
+    rng = random.Random(seed)
+    pitches = _draw_pitches(structure, rng)
+    directions, cranks, problem = draw_directions(plan, direction_order(plan), rng)
+    if problem is not None:
+        return False
+    geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
+    if not test(_mechanism(plan, *geometry, pitches, "draw")):
+        return False
+    return not _accidental(plan, geometry, pitches)[1]
 
 
 class _Geometry(NamedTuple):

@@ -20,6 +20,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+
 from . import integer_linalg as _il
 from .exact import rational
 
@@ -93,6 +95,20 @@ class Subspace:
     def basis(self):
         """The reduced row echelon basis over Q: a tuple of tuples of Fractions."""
         return _il.fraction_rows(self._rows, self._pivots)
+
+    def integer_basis(self):
+        """:attr:`basis` times one positive integer (the least that clears every
+        denominator): integer rows spanning the same space, with the same ratios.
+
+        >>> Subspace.span([(2, 0, 3), (0, 1, 1)]).integer_basis()
+        ((2, 0, 3), (0, 2, 2))
+        >>> Subspace.span([(2, 0, 3), (0, 3, 1)]).integer_basis()
+        ((6, 0, 9), (0, 6, 2))
+        """
+        leads = [row[p] for row, p in zip(self._rows, self._pivots)]
+        scale = math.lcm(*leads) if leads else 1
+        return tuple(tuple(x * (scale // lead) for x in row)
+                     for row, lead in zip(self._rows, leads))
 
     @property
     def dim(self) -> int:

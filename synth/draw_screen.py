@@ -37,7 +37,7 @@ False
 from __future__ import annotations
 
 from gapoc.exact import integer_rank
-from gapoc.generic_builder import draw_instance
+from gapoc.generic_builder import clean_draw_shows, draw_instance
 from gapoc.mechanism import branch_pairs, integer_twist
 
 __all__ = ["DRAW_SALT", "draw_ranks", "mobility_short_of", "option_screen"]
@@ -74,15 +74,16 @@ def mobility_short_of(structure, seed: int, leg_dims, dimension: int) -> bool:
 
     ``leg_dims``: each leg's generic twist rank (its POC dim).  True only when
     one draw (``seed``) proves it; False when it does not (a draw that
-    cannot be made or whose legs lose rank proves nothing).
+    cannot be made or whose legs lose rank proves nothing).  The draw's
+    cleanness is checked only when its ranks would refuse
+    (:func:`~gapoc.generic_builder.clean_draw_shows`).
     """
-    mechanism = draw_instance(structure, seed)
-    if mechanism is None:
-        return False
-    ranks, closure, freedoms = draw_ranks(mechanism)
-    if ranks != list(leg_dims):
-        return False
-    return freedoms - closure < dimension or sum(ranks) - closure < dimension
+    def short(mechanism):
+        ranks, closure, freedoms = draw_ranks(mechanism)
+        return ranks == list(leg_dims) and (freedoms - closure < dimension
+                                            or sum(ranks) - closure < dimension)
+
+    return clean_draw_shows(structure, seed, short)
 
 
 def option_screen(structure_of, seed_of, leg_dims, dimension: int, before=None, counts=None):

@@ -62,12 +62,19 @@ class LegSpaces(NamedTuple):
 
 
 def _random_in(space: Subspace, rng: random.Random):
-    """A random nonzero integer vector of ``space`` (None when it is zero)."""
+    """A random nonzero integer vector of ``space`` (None when it is zero): the primitive
+    vector along a combination of its reduced basis with weights in [-20, 20].
+
+    The basis is taken scaled by one integer (:meth:`~gapoc.subspace.Subspace.integer_basis`,
+    the same direction for every weights), the weights by ``rng.choice`` of the range (what
+    ``rng.randint(-20, 20)`` draws).
+    """
     if space.dim == 0:
         return None
+    basis, weights_range = space.integer_basis(), range(-20, 21)
     while True:
-        weights = [rng.randint(-20, 20) for _ in range(space.dim)]
-        vector = tuple(sum(w * b[k] for w, b in zip(weights, space.basis)) for k in range(3))
+        weights = [rng.choice(weights_range) for _ in basis]
+        vector = tuple(sum(w * b[k] for w, b in zip(weights, basis)) for k in range(3))
         if any(vector):
             return primitive(vector)
 

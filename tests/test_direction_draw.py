@@ -116,3 +116,30 @@ def test_fits_agrees_with_the_plain_test():
             assert _fits("x", vector, state) == expected
             refused += not expected
     assert refused > 100           # the cases reach every kind of refusal
+
+
+def test_a_random_vector_of_a_space_is_the_plain_combination_of_its_basis():
+    """``mixed_rules._random_in`` combines the integer-scaled basis with weights drawn by
+    ``choice``: the vector (and the random stream) of the Fraction basis and ``randint``."""
+    from gapoc.exact import primitive
+    from gapoc.subspace import Subspace
+    from gapoc.synth.mixed_rules import _random_in
+
+    def plain(space, rng):
+        if space.dim == 0:
+            return None
+        while True:
+            weights = [rng.randint(-20, 20) for _ in range(space.dim)]
+            vector = tuple(sum(w * b[k] for w, b in zip(weights, space.basis)) for k in range(3))
+            if any(vector):
+                return primitive(vector)
+
+    rng = random.Random(12)
+    for _ in range(300):
+        vectors = [tuple(rng.randint(-4, 4) for _ in range(3)) for _ in range(rng.randint(0, 3))]
+        space = Subspace.span(vectors, 3)
+        for space in (space, space.complement()):
+            seed = rng.random()
+            fast, slow = random.Random(seed), random.Random(seed)
+            assert _random_in(space, fast) == plain(space, slow)
+            assert fast.random() == slow.random()

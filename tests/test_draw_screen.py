@@ -143,3 +143,25 @@ def test_the_pruned_search_keeps_the_option_of_two_names():
     pruned = evaluate_assemblies(task)[1]
     assert pruned == evaluate_assemblies(task._replace(prune=False))[1]
     assert TWO_NAMES in [str(structure_value(parse_key(key), 3, o)) for o in pruned]
+
+
+@pytest.mark.parametrize("target", ["2T1R", "0T3R"])
+def test_the_screen_checks_cleanness_only_where_the_ranks_refuse(target, synth_cache):
+    """``mobility_short_of`` makes the genericity check only when the draw's ranks would
+    refuse (:func:`gapoc.generic_builder.clean_draw_shows`): its verdict is the verdict of
+    the clean bare draw ``draw_instance`` read in full, refusals and passes both seen."""
+    from gapoc.synth.mixed import mixed_structure_value as structure_of
+
+    verdicts = set()
+    for patterns, numbers, option, _ in _assemblies(target, 8, seed=5):
+        structure = structure_of(patterns, option)
+        dims = [n[0] for n in numbers]
+        dimension = int(target[0]) + int(target[2])
+        for seed in range(3):
+            draw = draw_instance(structure, seed)
+            expected = draw is not None and draw_ranks(draw)[0] == dims and (
+                draw_ranks(draw)[2] - draw_ranks(draw)[1] < dimension
+                or sum(draw_ranks(draw)[0]) - draw_ranks(draw)[1] < dimension)
+            assert mobility_short_of(structure, seed, dims, dimension) == expected
+            verdicts.add(expected)
+    assert verdicts == {True, False}
