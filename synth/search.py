@@ -47,7 +47,7 @@ from .parallel import chunked, run_tasks
 from .patterns import parse_key, structure_text
 from .targets import default_branch_count, parse_target, target_name
 from .task_cache import TaskCache, cached_results
-from .twins import evaluate_sharing_twins, verify_sharing_twins
+from .twins import evaluate_sharing_twins, read_twins, verify_sharing_twins
 
 __all__ = ["synthesize", "SynthesisResult", "branch_candidates", "mechanism_numbers",
            "float_screen_numbers", "evaluate_assemblies", "verify_candidate",
@@ -517,9 +517,14 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
             backend=backend, scheduler=scheduler, label="verification", progress=progress)
         return [result for chunk in chunks for result in chunk]
 
+    def reader(readings):       # the twins' readings, chunks of chains in parallel
+        chunks = run_tasks(read_twins, chunked(readings, 16), jobs=jobs, backend=backend,
+                           scheduler=scheduler, label="twin readings", progress=progress)
+        return [rows for chunk in chunks for rows in chunk]
+
     results, twin_counts = verify_sharing_twins(
         verify_tasks, lambda tasks: cached_results(store, verify_candidate, tasks, runner),
-        check=check_rules, store=store)
+        check=check_rules, store=store, read=reader)
     if store is not None:
         store.save()
     seconds["verification"] = lap()

@@ -63,8 +63,8 @@ from .normal_form import (_order, _renumber, leg_writing, mechanism_key, mechani
                           normal_leg, orbit_origins)
 from .patterns import parse_key, structure_text
 
-__all__ = ["axis_permutation", "pair_labels", "predicted_row", "verify_sharing_twins",
-           "option_atoms", "map_options", "evaluate_sharing_twins"]
+__all__ = ["axis_permutation", "pair_labels", "predicted_row", "read_twins",
+           "verify_sharing_twins", "option_atoms", "map_options", "evaluate_sharing_twins"]
 
 #: the pairs a joint letter of the notation stands for (see :func:`gapoc.mechanism.pairs_of`)
 _PAIR_SUFFIXES = {"C": ("r", "p"), "U": ("a", "b"), "S": ("x", "y", "z")}
@@ -150,17 +150,32 @@ def _own_choice(primary_row, primary_task):
                                primary_task.assembly))
 
 
-def _read_twins(primary_row, primary_task, tasks, store):
-    """:func:`predicted_row` for every task of ``tasks``, kept in ``store`` (the task
-    cache: a warm run reads them) under ``("twin reading", primary task, task)``."""
-    keys = [("twin reading", primary_task, task) for task in tasks]
-    if store is not None and all(k in store.results for k in keys):
-        return [store.results[k] for k in keys]
-    own = _own_choice(primary_row, primary_task)
-    rows = [predicted_row(primary_row, primary_task, task, own) for task in tasks]
+def read_twins(readings) -> list:
+    """:func:`predicted_row` of every task of each ``(primary row, primary task, tasks)``
+    of ``readings``: a list of row lists (one primary's actuation chosen once for all its
+    tasks).  A plain function of plain values: the search runs chunks of it in parallel.
+    """
+    out = []
+    for primary_row, primary_task, tasks in readings:
+        own = _own_choice(primary_row, primary_task)
+        out.append([predicted_row(primary_row, primary_task, task, own) for task in tasks])
+    return out
+
+
+def _read_all_twins(readings, store, read):
+    """:func:`read_twins` of ``readings`` by ``read`` (None: in this process), each
+    chain's rows kept in ``store`` (the task cache: a warm run reads them) under
+    ``("twin reading", primary task, task)``."""
+    keys = [[("twin reading", primary_task, task) for task in tasks]
+            for _, primary_task, tasks in readings]
+    missing = [i for i, chain in enumerate(keys)
+               if store is None or not all(k in store.results for k in chain)]
+    computed = (read or read_twins)([readings[i] for i in missing]) if missing else []
+    rows = dict(zip(missing, computed))
     if store is not None:
-        store.update(zip(keys, rows))
-    return rows
+        store.update((k, row) for i in missing for k, row in zip(keys[i], rows[i]))
+    return [rows[i] if i in rows else [store.results[k] for k in chain]
+            for i, chain in enumerate(keys)]
 
 
 def _static_order(task):
@@ -202,10 +217,12 @@ def _runner(tasks, compute, check):
     return run, every
 
 
-def verify_sharing_twins(tasks, verify, check: bool = False, store=None, share: bool = True):
+def verify_sharing_twins(tasks, verify, check: bool = False, store=None, share: bool = True,
+                         read=None):
     """``(results, counts)``: a ``(row, mechanism)`` for every task, as ``verify`` (a list
     of tasks to their results, in full) gives it or read from a twin (mechanism None);
-    ``store``: the task cache that keeps the readings.
+    ``store``: the task cache that keeps the readings; ``read``: :func:`read_twins` as the
+    caller runs it (in parallel; None: in this process).
 
     The first two writings of every chain are verified in full: two independent generic
     instances.  The others are read from the first only when the second's full
@@ -227,13 +244,15 @@ def verify_sharing_twins(tasks, verify, check: bool = False, store=None, share: 
     first = [i for c in chains for i in c[:2]]
     full = dict(zip(first, run(first)))
     readings, more = {}, []
+    readable_chains = [m for m in chains if len(m) > 1 and full[m[0]][0]["verified"]]
+    read_rows = _read_all_twins([(full[m[0]][0], tasks[m[0]], [tasks[i] for i in m[1:]])
+                                 for m in readable_chains], store, read)
+    chain_reads = {m[0]: dict(zip(m[1:], rows)) for m, rows in zip(readable_chains, read_rows)}
     for members in chains:
         primary, others = members[0], members[1:]
         if not others:
             continue
-        row = full[primary][0]
-        reads = dict(zip(others, _read_twins(row, tasks[primary], [tasks[i] for i in others],
-                                             store))) if row["verified"] else {}
+        reads = chain_reads.get(primary, {})
         readable = len(reads) == len(others) and all(r is not None for r in reads.values())
         if readable:
             readings.update(reads)

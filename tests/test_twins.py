@@ -123,7 +123,7 @@ def _run(target, check=False, **options):
     on the session's library cache when the test asks for ``synth_cache``."""
     options.setdefault("cache", "GAPOC_CACHE" in os.environ)
     if check:
-        def every_writing(tasks, verify, check=False, store=None):
+        def every_writing(tasks, verify, check=False, store=None, read=None):
             return twins.verify_sharing_twins(tasks, verify, store=store, share=False)
 
         def every_key(tasks, evaluate, options_of, check=False):
@@ -184,3 +184,22 @@ def test_a_wrong_assembly_reading_is_listed_by_the_check(monkeypatch):
     monkeypatch.setattr(twins, "map_options", nothing_accepted)
     checked = search.synthesize("3T0R", max_joints=3, cache=False, check_rules=True)
     assert checked.counts["assembly_twin_disagreements"] > 0
+
+
+def test_twin_readings_in_parallel_are_the_readings_in_this_process(monkeypatch):
+    """The search reads the twins in chunks of chains on ``--jobs`` workers
+    (:func:`twins.read_twins`); the rows are the rows read in this process."""
+    seen = []
+    serial = twins.read_twins
+
+    def counted(readings):
+        seen.append(len(readings))
+        return serial(readings)
+
+    one = search.synthesize("3T0R", max_joints=4, jobs=1, cache=False)
+    monkeypatch.setattr(search, "read_twins", counted)     # jobs=1 runs it here: counted
+    two = search.synthesize("3T0R", max_joints=4, jobs=1, cache=False)
+    parallel = search.synthesize("3T0R", max_joints=4, jobs=2, cache=False)
+    assert one.counts["read_from_a_twin"] > 0 and sum(seen) > 0
+    assert repr(one.rows) == repr(two.rows) == repr(parallel.rows)
+    assert one.counts == two.counts == parallel.counts
