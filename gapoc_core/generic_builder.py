@@ -120,73 +120,113 @@ def _draw_positions(plan, directions, rng):
     return bases, entities, points
 
 
-def _accidental(plan, geometry, pitches):
-    """The instance of one draw and every relation it has that was not stated.
+def _accidental(plan, geometry, pitches) -> dict:
+    """Every relation one draw has that was not stated: ``{relation: (level, relation to
+    describe)}`` (empty: the draw is clean).
 
-    The check is :func:`gapoc.genericity.unstated_relations`, measured on
-    the built mechanism, plus one relation of the plan alone: a named
+    The check is :func:`gapoc.genericity.unstated_relations`, measured on the
+    draw's joints (:func:`_joint_values` on its integers, as the built
+    mechanism has them), plus one relation of the plan alone: a named
     direction no axis follows (every axis ⊥ it) parallel to an axis group
-    or another named direction would state more than asked.  Returns
-    ``(mechanism, {relation: (level, relation to describe)})``.
+    or another named direction would state more than asked.
     """
-    mechanism = _mechanism(plan, *geometry, pitches, "instance")
+    measured = _Measured(tuple(_MeasuredBranch(tuple(_MeasuredJoint(letter, **values)
+                                                      for letter, _, values in joints))
+                               for joints in _joint_values(plan, *geometry, pitches)))
     found = {relation: (level, relation)
-             for relation, level in unstated_relations(plan, mechanism).items()}
+             for relation, level in unstated_relations(plan, measured).items()}
     directions = geometry.directions
     for r in sorted(plan.virtual):
         for k in sorted(plan.resolved.groups):
             if k != r and not any(cross(directions[r], directions[k])):
                 found.setdefault(("∥named", r, k), ("direction", ("∥", r, k)))
-    return mechanism, found
+    return found
 
 
-def _mechanism(plan, directions, cranks, bases, entities, points, pitches, name):
+class _Measured(NamedTuple):
+    """A draw as the genericity check reads a mechanism: its branches."""
+
+    branches: tuple
+
+
+class _MeasuredBranch(NamedTuple):
+    joints: tuple
+
+
+class _MeasuredJoint(NamedTuple):
+    """A joint of a draw with its integer geometry (the attributes of
+    :class:`~gapoc.mechanism.Joint` the genericity check reads)."""
+
+    type: str
+    axis: tuple = None
+    axes: tuple = ()
+    point: tuple = None
+    crank: tuple = None
+    pitch: object = None
+
+
+def _joint_values(plan, directions, cranks, bases, entities, points, pitches):
+    """Each branch's joints of a draw: ``[(letter, label, {field: integer value})]``, the
+    fields of :class:`~gapoc.mechanism.Joint` (a pitch is its Fraction)."""
     resolved, structure = plan.resolved, plan.structure
-    parallel = structure.is_parallel
-
-    def exact(v):
-        return tuple(Fraction(x) for x in v)
 
     def line_point(key):
         root = resolved.line[key]
         for e, (point, _) in enumerate(entities):
             if root in point:
-                return exact(points[e])
-        return exact(bases[root])
+                return tuple(points[e])
+        return tuple(bases[root])
 
     def direction(key):
-        return exact(directions[resolved.direction[key]])
+        return tuple(directions[resolved.direction[key]])
 
-    s_centres = {s: exact(points[e]) for e, (_, s_joints) in enumerate(entities)
+    s_centres = {s: tuple(points[e]) for e, (_, s_joints) in enumerate(entities)
                  for s in s_joints}
-    branches = []
+    out = []
     for b, pattern in enumerate(structure.branches):
         joints, axis = [], 1
         for j, letter in enumerate(pattern.joints):
             key = ("a", b, axis)
-            label = joint_name(structure, b, j)
             if letter in ("R", "C"):
-                joint = Joint(letter, label, axis=direction(key), point=line_point(key))
+                values = {"axis": direction(key), "point": line_point(key)}
             elif letter == "H":
-                joint = Joint("H", label, axis=direction(key), point=line_point(key),
-                              pitch=pitches[(b, j)])
+                values = {"axis": direction(key), "point": line_point(key),
+                          "pitch": pitches[(b, j)]}
             elif letter == "P":
-                joint = Joint("P", label, axis=direction(key))
+                values = {"axis": direction(key)}
             elif letter == "Pa":
-                joint = Joint("Pa", label, axis=direction(key),
-                              crank=exact(cranks[("crank", b, j)]))
+                values = {"axis": direction(key), "crank": tuple(cranks[("crank", b, j)])}
             elif letter == "U":
                 second = ("a", b, axis + 1)
                 both = {resolved.line[key], resolved.line[second]}
                 centre = next(points[e] for e, (point, _) in enumerate(entities)
                               if both <= point)
-                joint = Joint("U", label, axes=(direction(key), direction(second)),
-                              point=exact(centre))
+                values = {"axes": (direction(key), direction(second)), "point": tuple(centre)}
             else:
-                joint = Joint("S", label, point=s_centres[(b, j)])
-            joints.append(joint)
+                values = {"point": s_centres[(b, j)]}
+            joints.append((letter, joint_name(structure, b, j), values))
             axis += JOINT_AXES[letter]
-        branches.append(Branch(f"leg {b + 1}" if parallel else "chain", tuple(joints)))
+        out.append(joints)
+    return out
+
+
+def _mechanism(plan, directions, cranks, bases, entities, points, pitches, name):
+    """The mechanism of one draw: :func:`_joint_values` with exact (Fraction) coordinates."""
+    parallel = plan.structure.is_parallel
+
+    def exact(v):
+        return tuple(Fraction(x) for x in v)
+
+    branches = []
+    for b, joints in enumerate(_joint_values(plan, directions, cranks, bases, entities, points,
+                                             pitches)):
+        built = []
+        for letter, label, values in joints:
+            values = {field: value if field == "pitch" else
+                      tuple(exact(v) for v in value) if field == "axes" else exact(value)
+                      for field, value in values.items()}
+            built.append(Joint(letter, label, **values))
+        branches.append(Branch(f"leg {b + 1}" if parallel else "chain", tuple(built)))
     return Mechanism(name, tuple(branches))
 
 
@@ -287,9 +327,10 @@ def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Me
     if problem is not None:
         return None
     geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
-    mechanism, found = _accidental(plan, geometry, pitches) if clean else \
-        (_mechanism(plan, *geometry, pitches, "draw"), None)
-    return None if found else mechanism
+    if not clean:
+        return _mechanism(plan, *geometry, pitches, "draw")
+    return None if _accidental(plan, geometry, pitches) else \
+        _mechanism(plan, *geometry, pitches, "instance")
 
 
 def clean_draw_shows(structure: Structure, seed: int, test) -> bool:
@@ -313,7 +354,7 @@ def clean_draw_shows(structure: Structure, seed: int, test) -> bool:
     geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
     if not test(_mechanism(plan, *geometry, pitches, "draw")):
         return False
-    return not _accidental(plan, geometry, pitches)[1]
+    return not _accidental(plan, geometry, pitches)
 
 
 class _Geometry(NamedTuple):
@@ -330,7 +371,7 @@ class _Geometry(NamedTuple):
 def _search(plan, rng, pitches):
     """Draw until an instance has no unstated relation, or only forced ones.
 
-    Returns ``(geometry, implied relations, problems seen)``; ``geometry`` is
+    Returns ``(mechanism, implied relations, problems seen)``; ``mechanism`` is
     None when every draw had a relation that was not stated and not forced.
     Draws use one direction order at a time (:func:`direction_order`, then
     randomised ones); when relations are forced, a few orders are compared
@@ -348,17 +389,17 @@ def _search(plan, rng, pitches):
                 problems[problem] = problems.get(problem, 0) + 1
                 break
             geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
-            mechanism, found = _accidental(plan, geometry, pitches)
+            found = _accidental(plan, geometry, pitches)
             if not found:
-                return mechanism, {}, problems
-            evidence.append((found, mechanism))
+                return _mechanism(plan, *geometry, pitches, "instance"), {}, problems
+            evidence.append((found, geometry))
             implied = set(_implied([f for f, _ in evidence]))
             # any draw so far whose relations are all implied (the others had accidents too)
-            clean = [(f, m) for f, m in evidence if implied and set(f) <= implied]
+            clean = [(f, g) for f, g in evidence if implied and set(f) <= implied]
             if clean:
-                found, mechanism = min(clean, key=lambda fm: _cost(plan, fm[0]))
+                found, geometry = min(clean, key=lambda fg: _cost(plan, fg[0]))
                 if best is None or _cost(plan, found) < _cost(plan, best[1]):
-                    best = (mechanism, found)
+                    best = (geometry, found)
                 break
             for _, relation in found.values():
                 problems[relation] = problems.get(relation, 0) + 1
@@ -366,7 +407,7 @@ def _search(plan, rng, pitches):
                                   and not _cost(plan, best[1])[0]):
             break
     if best is not None:
-        return best[0], best[1], problems
+        return _mechanism(plan, *best[0], pitches, "instance"), best[1], problems
     return None, None, problems
 
 

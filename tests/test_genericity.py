@@ -353,3 +353,36 @@ def test_unstated_directions_come_in_the_order_of_the_measured_relations(text):
         assert genericity._unstated_directions(classes, stated) == expected
         listed += len(expected)
     assert listed > 50
+
+
+@pytest.mark.parametrize("text", ["3-{-R-R∥R-}", "3-{-R⊥P-R-}[1⊥d]", "3-{-Pa-R-U-}",
+                                  "3-{-S-R-}", "2-{-P⊥R∥R∥H-}",
+                                  "3-{-R-R-R-; concurrent(1,2,3)}[1⊥d]",
+                                  "3-{-Pa⊥P∥U-}[1∥d, 2⊥d2]"])
+def test_a_draw_is_checked_on_its_integers_as_on_its_mechanism(text):
+    """The builder checks each draw on its integer joints (``_accidental``) and makes the
+    Fraction mechanism only for the draw it keeps: the relations found are those of
+    :func:`unstated_relations` on that mechanism, in the same order."""
+    import random as _random
+
+    from gapoc import generic_builder as gb
+    from gapoc.direction_draw import direction_order, draw_directions
+
+    structure = parse_structure(text)
+    plan = plan_structure(structure)
+    found_any = 0
+    for seed in range(25):
+        rng = _random.Random(seed)
+        pitches = gb._draw_pitches(structure, rng)
+        order = direction_order(plan, rng if seed % 3 else None)
+        directions, cranks, problem = draw_directions(plan, order, rng)
+        if problem is not None:
+            continue
+        geometry = gb._Geometry(directions, cranks, *gb._draw_positions(plan, directions, rng))
+        mechanism = gb._mechanism(plan, *geometry, pitches, "instance")
+        expected = list(unstated_relations(plan, mechanism).items())
+        found = gb._accidental(plan, geometry, pitches)
+        assert [(r, level) for r, (level, _) in found.items()
+                if r[0] != "∥named"] == expected
+        found_any += bool(found)
+    assert found_any >= 1          # draws with unstated relations are compared too
