@@ -378,6 +378,13 @@ def _search(plan, rng, pitches):
     and the instance with the fewest implied relations is kept.
     """
     problems, best, draws = {}, None, 0
+    costs = {}      # id of a draw's relations: (them, their cost), kept so no id is reused
+
+    def cost(found):
+        if id(found) not in costs:
+            costs[id(found)] = (found, _cost(plan, found))
+        return costs[id(found)][1]
+
     for k in range(_ORDERS):
         order = direction_order(plan, rng if k > 1 else None, named_first=k == 1)
         evidence = []
@@ -397,14 +404,14 @@ def _search(plan, rng, pitches):
             # any draw so far whose relations are all implied (the others had accidents too)
             clean = [(f, g) for f, g in evidence if implied and set(f) <= implied]
             if clean:
-                found, geometry = min(clean, key=lambda fg: _cost(plan, fg[0]))
-                if best is None or _cost(plan, found) < _cost(plan, best[1]):
+                found, geometry = min(clean, key=lambda fg: cost(fg[0]))
+                if best is None or cost(found) < cost(best[1]):
                     best = (geometry, found)
                 break
             for _, relation in found.values():
                 problems[relation] = problems.get(relation, 0) + 1
         if draws >= _ATTEMPTS or (best is not None and k + 1 >= _ORDERS_WHEN_FORCED
-                                  and not _cost(plan, best[1])[0]):
+                                  and not cost(best[1])[0]):
             break
     if best is not None:
         return _mechanism(plan, *best[0], pitches, "instance"), best[1], problems
@@ -501,6 +508,6 @@ def _implied(evidence):
     if len(evidence) < _EVIDENCE:
         return ()
     candidates = set().union(*evidence)
-    return tuple(r for r in sorted(candidates, key=repr)
-                 if (r[0] in DIRECTION_KINDS or r[0] in ("∥named", "offset coplanar"))
-                 and all(implies(found, r) for found in evidence))
+    return tuple(sorted((r for r in candidates
+                         if (r[0] in DIRECTION_KINDS or r[0] in ("∥named", "offset coplanar"))
+                         and all(implies(found, r) for found in evidence)), key=repr))
