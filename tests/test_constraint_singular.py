@@ -281,14 +281,20 @@ def test_more_shaky_rprr_draws_translate_along_their_slides_only(seed):
     _assert_translates_along_the_slide(analyze(shaky_rprr(seed)))
 
 
-def test_shaky_rprr_draw_6_reads_right_but_says_it_is_not_clear_cut():
-    """Known limit: at draw 6's second walk pose, once deflated onto the variety,
-    the samples lose the real direction; the walks disagree and the report says so.
-    The answer is still the true 1T0R with DOF 1."""
+def test_shaky_rprr_draw_6_reads_right_and_says_when_it_is_not_clear_cut():
+    """Known limit: at draw 6's second walk pose, once deflated onto the variety, the
+    samples can lose the real direction; whether they do turns on the last bits of the
+    LAPACK underneath (they did with the numpy of 2026-12-15; with numpy 2.4.6 and
+    OpenBLAS 0.3.31 they do not, and the reading is clear).  Either way the answer is the
+    true 1T0R with DOF 1, and the report says UNCLEAR exactly when it is not clear-cut."""
+    from gapoc.report import format_report
+
     report = analyze(shaky_rprr(6))
     assert (report["platform"]["type"], report["dof"]) == ("1T0R", 1)
-    assert report["full_cycle"]["clear"] is False
     assert report_problems(report) == []
+    clear = report["full_cycle"]["clear"]
+    assert isinstance(clear, bool)
+    assert ("UNCLEAR" in format_report(report)) is (not clear)
 
 
 def test_walk_of_the_shaky_rprr_stays_near_home_and_does_not_rotate():
