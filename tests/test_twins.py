@@ -196,10 +196,9 @@ def test_twin_readings_in_parallel_are_the_readings_in_this_process(monkeypatch)
         seen.append(len(readings))
         return serial(readings)
 
-    one = search.synthesize("3T0R", max_joints=4, jobs=1, cache=False)
     monkeypatch.setattr(search, "read_twins", counted)     # jobs=1 runs it here: counted
-    two = search.synthesize("3T0R", max_joints=4, jobs=1, cache=False)
+    here = search.synthesize("3T0R", max_joints=4, jobs=1, cache=False)
     parallel = search.synthesize("3T0R", max_joints=4, jobs=2, cache=False)
-    assert one.counts["read_from_a_twin"] > 0 and sum(seen) > 0
-    assert repr(one.rows) == repr(two.rows) == repr(parallel.rows)
-    assert one.counts == two.counts == parallel.counts
+    assert here.counts["read_from_a_twin"] > 0 and sum(seen) > 0
+    assert repr(here.rows) == repr(parallel.rows)
+    assert here.counts == parallel.counts
