@@ -303,6 +303,21 @@ def build_mechanism(text_or_structure, *, seed: int = 0, name: str | None = None
     return replace(mechanism, notes=_implied_note(plan, mechanism, found))
 
 
+def _one_draw(structure: Structure, seed: int):
+    """``(plan, geometry, pitches)`` of the one draw ``seed`` makes of ``structure``'s
+    geometry (the first direction order), or None when its relations cannot all hold."""
+    try:
+        plan = plan_structure(structure)
+    except Conflict:
+        return None
+    rng = random.Random(seed)
+    pitches = _draw_pitches(structure, rng)
+    directions, cranks, problem = draw_directions(plan, direction_order(plan), rng)
+    if problem is not None:
+        return None
+    return plan, _Geometry(directions, cranks, *_draw_positions(plan, directions, rng)), pitches
+
+
 def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Mechanism | None:
     """One draw of ``structure``'s geometry, for screens: no redraws, no numbers checked.
 
@@ -317,16 +332,10 @@ def draw_instance(structure: Structure, seed: int = 0, clean: bool = True) -> Me
     >>> sum(x * y for x, y in zip(a, b))
     Fraction(0, 1)
     """
-    try:
-        plan = plan_structure(structure)
-    except Conflict:
+    drawn = _one_draw(structure, seed)
+    if drawn is None:
         return None
-    rng = random.Random(seed)
-    pitches = _draw_pitches(structure, rng)
-    directions, cranks, problem = draw_directions(plan, direction_order(plan), rng)
-    if problem is not None:
-        return None
-    geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
+    plan, geometry, pitches = drawn
     if not clean:
         return _mechanism(plan, *geometry, pitches, "draw")
     return None if _accidental(plan, geometry, pitches) else \
@@ -342,16 +351,10 @@ def clean_draw_shows(structure: Structure, seed: int, test) -> bool:
     >>> clean_draw_shows(parse_structure("R-R; 1⊥2"), 2, ranked)
     True
     """
-    try:
-        plan = plan_structure(structure)
-    except Conflict:
+    drawn = _one_draw(structure, seed)
+    if drawn is None:
         return False
-    rng = random.Random(seed)
-    pitches = _draw_pitches(structure, rng)
-    directions, cranks, problem = draw_directions(plan, direction_order(plan), rng)
-    if problem is not None:
-        return False
-    geometry = _Geometry(directions, cranks, *_draw_positions(plan, directions, rng))
+    plan, geometry, pitches = drawn
     if not test(_mechanism(plan, *geometry, pitches, "draw")):
         return False
     return not _accidental(plan, geometry, pitches)
