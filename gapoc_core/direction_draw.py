@@ -18,10 +18,9 @@ Examples
 
 from __future__ import annotations
 
-import math
 from itertools import combinations
 
-from .exact import primitive
+from .exact import integer_line, primitive
 from .structure import JOINT_AXES
 
 __all__ = ["Drawn", "cross", "direction_order", "draw_directions", "normal_basis", "random_vector"]
@@ -38,18 +37,9 @@ def random_vector(basis, rng, bound):
     return _combination(_nonzero_coefficients(len(basis), rng, bound), basis)
 
 
-def _primitive(v):
-    """:func:`~gapoc.exact.primitive` of a non-zero integer 3-vector, on integers."""
-    x, y, z = v
-    g = math.gcd(x, y, z)
-    if (x or y or z) < 0:           # the first entry that is not zero made positive
-        g = -g
-    return (x // g, y // g, z // g)
-
-
 def _combination(coefficients, basis):
     """The primitive integer vector ``Σ cᵢ bᵢ`` (not zero: some cᵢ is not, the bᵢ independent):
-    :func:`~gapoc.exact.primitive` of the sum, on integers.
+    :func:`~gapoc.exact.primitive` of the sum, on integers (:func:`~gapoc.exact.integer_line`).
 
     >>> _combination([2, -1], [(1, 0, 3), (0, 2, 0)])
     (1, -1, 3)
@@ -57,7 +47,7 @@ def _combination(coefficients, basis):
     x = y = z = 0
     for c, (b0, b1, b2) in zip(coefficients, basis):
         x, y, z = x + c * b0, y + c * b1, z + c * b2
-    return _primitive((x, y, z))
+    return integer_line((x, y, z))
 
 
 def _nonzero_coefficients(count, rng, bound):
@@ -94,9 +84,9 @@ def normal_basis(rows):
     if not independent:
         return _IDENTITY
     if len(independent) == 2:
-        return (_primitive(cross(*independent)),)
+        return (integer_line(cross(*independent)),)
     normals = [cross(independent[0], e) for e in _IDENTITY]
-    normals = [_primitive(n) for n in normals if any(n)]
+    normals = [integer_line(n) for n in normals if any(n)]
     second = next(n for n in normals[1:] if any(cross(normals[0], n)))
     return (normals[0], second)
 

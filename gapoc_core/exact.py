@@ -39,6 +39,7 @@ __all__ = [
     "scale",
     "is_zero",
     "primitive",
+    "integer_line",
     "integer_rank",
 ]
 
@@ -209,6 +210,22 @@ def primitive(a):
     if next(i for i in ints if i != 0) < 0:
         g = -g
     return tuple(ints) if g == 1 else tuple(i // g for i in ints)
+
+
+def integer_line(v):
+    """:func:`primitive` of an integer 3-vector, on integers (the search's hot paths):
+    one value for every vector parallel to ``v``; None for the zero vector.
+
+    >>> integer_line((0, -4, 6)), integer_line((0, 2, -3)), integer_line((0, 0, 0))
+    ((0, 2, -3), (0, 2, -3), None)
+    """
+    x, y, z = v
+    g = math.gcd(x, y, z)
+    if g == 0:
+        return None
+    if (x or y or z) < 0:           # the first entry that is not zero made positive
+        g = -g
+    return (x // g, y // g, z // g)
 
 
 def integer_rank(rows) -> int:

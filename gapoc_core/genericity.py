@@ -43,6 +43,7 @@ from itertools import combinations
 
 import numpy as np
 
+from .exact import integer_line
 from .structure import axis_table, joint_name
 
 __all__ = ["relations_holding", "unstated_relations", "implies", "describe", "DIRECTION_KINDS"]
@@ -151,7 +152,7 @@ def _parallel_classes(directions):
     """
     classes, by_line = [], {}
     for key, v in directions.items():
-        line = _line(v)
+        line = integer_line(v)
         if line is None:            # a zero vector is parallel to every class: the first
             return _parallel_classes_pairwise(directions)
         if line in by_line:
@@ -160,17 +161,6 @@ def _parallel_classes(directions):
             by_line[line] = (v, [key])
             classes.append(by_line[line])
     return classes
-
-
-def _line(v):
-    """The integer vector ``v`` divided by the gcd of its entries, its first non-zero entry
-    made positive: one value for all vectors parallel to it (None for the zero vector)."""
-    g = math.gcd(*v)
-    if g == 0:
-        return None
-    if (v[0] or v[1] or v[2]) < 0:
-        g = -g
-    return (v[0] // g, v[1] // g, v[2] // g)
 
 
 def _parallel_classes_pairwise(directions):

@@ -152,16 +152,16 @@ def test_the_screen_checks_cleanness_only_where_the_ranks_refuse(target, synth_c
     the clean bare draw ``draw_instance`` read in full, refusals and passes both seen."""
     from gapoc.synth.mixed import mixed_structure_value as structure_of
 
-    verdicts = set()
+    verdicts, dimension = set(), int(target[0]) + int(target[2])
     for patterns, numbers, option, _ in _assemblies(target, 8, seed=5):
         structure = structure_of(patterns, option)
         dims = [n[0] for n in numbers]
-        dimension = int(target[0]) + int(target[2])
         for seed in range(3):
-            draw = draw_instance(structure, seed)
-            expected = draw is not None and draw_ranks(draw)[0] == dims and (
-                draw_ranks(draw)[2] - draw_ranks(draw)[1] < dimension
-                or sum(draw_ranks(draw)[0]) - draw_ranks(draw)[1] < dimension)
+            draw, expected = draw_instance(structure, seed), False
+            if draw is not None:
+                ranks, closure, freedoms = draw_ranks(draw)
+                expected = ranks == dims and (freedoms - closure < dimension
+                                              or sum(ranks) - closure < dimension)
             assert mobility_short_of(structure, seed, dims, dimension) == expected
             verdicts.add(expected)
     assert verdicts == {True, False}
