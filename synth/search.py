@@ -472,11 +472,16 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
 
     instances = {}      # (key, option): the assembly stage's first instance, which passed
 
+    def in_chunks(function, items, size, label):
+        """``function`` (a list of items to a list of results) on the workers over
+        ``items`` in chunks of ``size``: the results in the order of ``items``."""
+        chunks = run_tasks(function, chunked(items, size), jobs=jobs, backend=backend,
+                           scheduler=scheduler, label=label, progress=progress)
+        return [result for chunk in chunks for result in chunk]
+
     def assembler(_, missing):
-        chunks = run_tasks(_evaluate_chunk, chunked(missing, 16), jobs=jobs, backend=backend,
-                           scheduler=scheduler, label="assemblies", progress=progress)
         out = []
-        for result, kept in (pair for chunk in chunks for pair in chunk):
+        for result, kept in in_chunks(_evaluate_chunk, missing, 16, "assemblies"):
             instances.update(((result[0], option), m) for option, m in kept.items())
             out.append(result)
         return out
@@ -512,15 +517,11 @@ def synthesize(target, *, branches=None, max_joints: int = 5, helical: bool = Fa
     seconds["mixed"] = lap()
 
     def runner(_, missing):     # each task with the instance its assembly kept, if any
-        chunks = run_tasks(_verify_chunk, chunked(
-            [(t, instances.get((t.key, t.assembly))) for t in missing], 4), jobs=jobs,
-            backend=backend, scheduler=scheduler, label="verification", progress=progress)
-        return [result for chunk in chunks for result in chunk]
+        return in_chunks(_verify_chunk, [(t, instances.get((t.key, t.assembly))) for t in missing],
+                         4, "verification")
 
     def reader(readings):       # the twins' readings, chunks of chains in parallel
-        chunks = run_tasks(read_twins, chunked(readings, 16), jobs=jobs, backend=backend,
-                           scheduler=scheduler, label="twin readings", progress=progress)
-        return [rows for chunk in chunks for rows in chunk]
+        return in_chunks(read_twins, readings, 16, "twin readings")
 
     results, twin_counts = verify_sharing_twins(
         verify_tasks, lambda tasks: cached_results(store, verify_candidate, tasks, runner),
