@@ -146,3 +146,14 @@ def test_primitive_is_a_coprime_integer_multiple(v):
 
 def test_vector_converts_every_entry():
     assert vector(["1/2", 3, 0.25]) == (Fraction(1, 2), Fraction(3), Fraction(1, 4))
+
+
+def test_integer_line_is_primitive_on_integer_vectors():
+    """:func:`integer_line`, the hot paths' integer version, gives :func:`primitive`'s
+    vector for every non-zero integer 3-vector and None for the zero one."""
+    from gapoc.exact import integer_line
+
+    rng = random.Random(5)
+    for _ in range(2000):
+        v = tuple(rng.randint(-6, 6) * rng.choice((1, 1, 7, 2 ** 70)) for _ in range(3))
+        assert integer_line(v) == (primitive(v) if any(v) else None)
